@@ -11,18 +11,44 @@ namespace {
                       const std::string& got = {}) {
   throw Error(ErrorCode::kInvalidArgument, msg, {.field = field, .expected = expected, .got = got.substr(0, 80)});
 }
+// The field's value, nullptr when absent. An explicit null is refused here:
+// fields that accept null (to clear a value) test explicitNull() first.
 const Json* member(const Json& j, const char* field) {
   auto it = j.find(field);
-  if (it == j.end() || it->is_null()) return nullptr;
+  if (it == j.end()) return nullptr;
+  if (it->is_null()) bad(field, "null is not allowed for this field: omit it to keep its default", "a value", "null");
   return &*it;
 }
+
+// nlohmann::json keeps the last of repeated names silently; RFC 8259 section 4
+// leaves the behaviour to the implementation, so we refuse the request
+// rather than guess which value the client meant.
+struct DuplicateKeyCheck {
+  std::vector<std::vector<std::string>> open_objects;
+  bool operator()(int /*depth*/, Json::parse_event_t event, Json& parsed) {
+    switch (event) {
+      case Json::parse_event_t::object_start: open_objects.emplace_back(); break;
+      case Json::parse_event_t::object_end: open_objects.pop_back(); break;
+      case Json::parse_event_t::key: {
+        auto& keys = open_objects.back();
+        const std::string& k = parsed.get_ref<const std::string&>();
+        for (const std::string& seen : keys)
+          if (seen == k) bad("body", "field '" + k + "' appears twice in one object", "unique field names", k);
+        keys.push_back(k);
+        break;
+      }
+      default: break;
+    }
+    return true;
+  }
+};
 }  // namespace
 
 Json parseJsonObject(const Request& req) {
   if (req.body.empty()) bad("body", "request body is empty; send a JSON object", "JSON object");
   Json j;
   try {
-    j = Json::parse(req.body);
+    j = Json::parse(req.body, DuplicateKeyCheck{});
   } catch (const Json::parse_error& e) {
     bad("body", "malformed JSON at byte " + std::to_string(e.byte), "JSON object", req.body.substr(0, 40));
   } catch (const Json::exception& e) {  // e.g. out_of_range for 1e400
@@ -30,6 +56,11 @@ Json parseJsonObject(const Request& req) {
   }
   if (!j.is_object()) bad("body", "request body must be a JSON object", "JSON object", std::string(j.type_name()));
   return j;
+}
+
+bool explicitNull(const Json& j, const char* field) {
+  auto it = j.find(field);
+  return it != j.end() && it->is_null();
 }
 
 void rejectUnknownFields(const Json& j, std::initializer_list<const char*> allowed) {

@@ -23,6 +23,8 @@ using Json = nlohmann::json;
 // byte offset; 415-like 400 when it is not an object).
 Json parseJsonObject(const Request& req);
 // Rejects members not in `allowed`.
+// True when the field is present with the value null ("clear this value").
+bool explicitNull(const Json& j, const char* field);
 void rejectUnknownFields(const Json& j, std::initializer_list<const char*> allowed);
 
 std::string requireString(const Json& j, const char* field, std::size_t max_len = 200);

@@ -62,6 +62,24 @@ IngestResult runIngest(ServiceContext& ctx, const std::string& path, const Inges
   return ingestFile(db, path, o);
 }
 
+// The original file name is a label shown to operators and written into
+// provenance; it is never used as a path. A name with a directory part,
+// control characters or "."/".." is refused all the same: a client that
+// sends "../../etc/passwd" is broken or hostile, and the label would
+// mislead whoever reads the file list later.
+void checkFileLabel(const std::string& name, const char* field) {
+  const auto refuse = [&](const std::string& why) {
+    throw Error(ErrorCode::kInvalidArgument, "file name " + why + ": send the base name only (e.g. graa0800.07o.gz)",
+                {.field = field, .expected = "a base file name, 1..255 bytes", .got = name.substr(0, 80)});
+  };
+  if (name.empty() || name.size() > 255) refuse("must be 1..255 bytes");
+  if (name == "." || name == "..") refuse("must not be '.' or '..'");
+  for (unsigned char c : name) {
+    if (c < 0x20 || c == 0x7f) refuse("must not contain control characters");
+    if (c == '/' || c == '\\') refuse("must not contain a directory part ('/' or '\\')");
+  }
+}
+
 }  // namespace
 
 void addFileRoutes(Router& r, ServiceContext& ctx) {
@@ -89,16 +107,19 @@ void addFileRoutes(Router& r, ServiceContext& ctx) {
     if (const std::string* s = req.param("satellite")) o.satellite = *s;
     std::string path = req.body_file;
     std::string name = req.param("name") ? *req.param("name") : std::string("upload");
+    bool mp_used = false;
     TempFile part;
     const std::string* ct = req.header("content-type");
     if (const auto boundary = multipartBoundary(ct ? *ct : std::string())) {
       part.path = req.body_file + ".file";
       const MultipartUpload mp = extractMultipartFile(req.body_file, *boundary, part.path);
       path = part.path;
+      mp_used = true;
       if (!mp.filename.empty()) name = mp.filename;
       if (auto it = mp.fields.find("satellite"); it != mp.fields.end() && !o.satellite) o.satellite = it->second;
       if (auto it = mp.fields.find("name"); it != mp.fields.end() && mp.filename.empty()) name = it->second;
     }
+    checkFileLabel(name, mp_used ? "filename" : "name");
     o.original_name = name;
     const IngestResult res = runIngest(ctx, path, o);
     switch (res.outcome) {

@@ -16,8 +16,8 @@ const Json kSatelliteSchema = {
     {"additionalProperties", false},
     {"properties",
      {{"name", {{"type", "string"}, {"maxLength", 100}}},
-      {"norad_id", {{"type", "integer"}, {"minimum", 1}, {"maximum", 999999999}}},
-      {"cospar_id", {{"type", "string"}, {"maxLength", 20}}},
+      {"norad_id", {{"type", "integer"}, {"minimum", 1}, {"maximum", 999999999}, {"nullable", true}}},
+      {"cospar_id", {{"type", "string"}, {"maxLength", 20}, {"nullable", true}}},
       {"ttff_s", {{"type", "number"}, {"minimum", 0}, {"maximum", 3600}}},
       {"receiver_power_w", {{"type", "number"}, {"minimum", 0}, {"maximum", 100}}},
       {"antenna", {{"type", "string"}, {"maxLength", 100}}}}}};
@@ -29,8 +29,10 @@ void applyFields(const Json& j, storage::SatelliteRecord& s, bool create) {
   } else if (auto v = optionalString(j, "name", 100)) {
     s.name = *v;
   }
-  if (j.contains("norad_id")) s.norad_id = optionalInteger(j, "norad_id", 1, 999999999);
-  if (j.contains("cospar_id")) s.cospar_id = optionalString(j, "cospar_id", 20);
+  if (j.contains("norad_id"))
+    s.norad_id = explicitNull(j, "norad_id") ? std::nullopt : optionalInteger(j, "norad_id", 1, 999999999);
+  if (j.contains("cospar_id"))
+    s.cospar_id = explicitNull(j, "cospar_id") ? std::nullopt : optionalString(j, "cospar_id", 20);
   if (auto v = optionalNumber(j, "ttff_s", 0, 3600)) s.ttff_s = *v;
   if (auto v = optionalNumber(j, "receiver_power_w", 0, 100)) s.receiver_power_w = *v;
   if (auto v = optionalString(j, "antenna", 100)) s.antenna = *v;

@@ -37,7 +37,10 @@ void applyFields(const Json& j, storage::TargetRecord& t, bool create) {
   }
   if (auto v = optionalNumber(j, "height_m", -500, 9000)) t.height_m = *v;
   if (auto v = optionalNumber(j, "min_elevation_deg", 0, 90)) t.min_elevation_deg = *v;
-  if (j.contains("min_sun_elevation_deg")) t.min_sun_elevation_deg = optionalNumber(j, "min_sun_elevation_deg", -90, 90);
+  if (j.contains("min_sun_elevation_deg")) {
+    t.min_sun_elevation_deg =
+        explicitNull(j, "min_sun_elevation_deg") ? std::nullopt : optionalNumber(j, "min_sun_elevation_deg", -90, 90);
+  }
 }
 
 storage::TargetRecord mustGet(storage::Database& db, std::int64_t id, const std::string& text) {

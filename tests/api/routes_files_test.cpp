@@ -119,17 +119,24 @@ TEST_F(FilesRoutes, MultipartUploadWithSatelliteField) {
 }
 
 TEST_F(FilesRoutes, FailuresAre422WithTheRecordIdAndNamesAreLabelsOnly) {
-  const Response r = upload("not a gnss file\n", {{"name", "../../../etc/passwd"}});
+  // A name with a directory part is refused before anything is stored (the
+  // bad-input campaign of issue 7); the name is a label, never a path.
+  const Response trav = upload("not a gnss file\n", {{"name", "../../../etc/passwd"}});
+  ASSERT_EQ(trav.status, 400) << trav.body;
+  EXPECT_EQ(body(trav)["error"]["details"]["field"], "name");
+  EXPECT_EQ(body(get("/v1/files"))["items"].size(), 0u);
+  EXPECT_FALSE(fs::exists("/etc/passwd.ogns"));  // nothing was written anywhere by that name
+
+  const Response r = upload("not a gnss file\n", {{"name", "notes.txt"}});
   ASSERT_EQ(r.status, 422) << r.body;
   const Json j = body(r);
   EXPECT_EQ(j["error"]["code"], "parse_error");
-  EXPECT_EQ(j["error"]["details"]["file"], "../../../etc/passwd");
+  EXPECT_EQ(j["error"]["details"]["file"], "notes.txt");
   const std::int64_t id = j["error"]["details"]["file_id"];
   EXPECT_EQ(j["file"]["status"], "failed");
   const Json shown = body(get("/v1/files/" + std::to_string(id)));
-  EXPECT_EQ(shown["original_name"], "../../../etc/passwd");
+  EXPECT_EQ(shown["original_name"], "notes.txt");
   EXPECT_EQ(shown["error"]["field"], "format");
-  EXPECT_FALSE(fs::exists("/etc/passwd.ogns"));  // nothing was written anywhere by that name
 
   // Observations of an unknown satellite: 422 that says how to tell it.
   std::string text = fileText(ogns::test::testData("obs/graa_head.07o"));
