@@ -34,6 +34,8 @@ struct RouteInfo {
   bool mutating = false;             // written to the audit log
   std::size_t body_limit = 1 << 20;  // bytes; JSON bodies 1 MiB by default
   bool file_body = false;            // the server spools the body to a file (Request::body_file): uploads
+  bool blocking = false;             // long handler (ingest, computation): the server runs it off the I/O
+                                     // threads so other requests keep their latency (file_body implies it)
   std::string tag{};                 // OpenAPI grouping
   std::vector<QueryParam> query{};
   nlohmann::json request_schema{};   // JSON schema of the body (null = no body)

@@ -26,10 +26,9 @@ void setupDb(CLI::App& app) {
   cmd->require_subcommand(1);
   cmd->add_option("--db", f->db, "SQLite database file")->capture_default_str();
 
-  cmd->add_subcommand("migrate", "Apply pending schema migrations")->callback([f] {
+  cmd->add_subcommand("migrate", "Create the database if missing and apply pending schema migrations")->callback([f] {
     storage::OpenOptions o;
-    o.migrate = false;
-    o.create = false;
+    o.migrate = false;  // migrated below, so the output can say what ran
     storage::Database db = storage::Database::open(f->db, o);
     const int before = db.schemaVersion();
     const int n = db.migrate();

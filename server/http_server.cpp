@@ -1,5 +1,9 @@
 #include "server/http_server.h"
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include <boost/asio.hpp>
 #include <boost/asio/signal_set.hpp>
 #include <boost/beast/core.hpp>
@@ -32,9 +36,26 @@ namespace {
 class Session;
 
 struct Shared {
-  Shared(HttpServerConfig c, const api::Service& s) : config(std::move(c)), service(s) {}
+  Shared(HttpServerConfig c, const api::Service& s)
+      : config(std::move(c)), service(s), blocking_work(net::make_work_guard(blocking_pool)) {
+    for (int i = 0; i < std::max(1, config.blocking_threads); ++i) {
+      blocking_threads.emplace_back([this] {
+        // Lower priority than the I/O threads (Linux: per-thread nice value),
+        // so on a small machine an ingest takes the CPU the readers leave.
+        setpriority(PRIO_PROCESS, static_cast<id_t>(syscall(SYS_gettid)), 10);
+        blocking_pool.run();
+      });
+    }
+  }
+  ~Shared() {
+    blocking_work.reset();
+    for (auto& t : blocking_threads) t.join();
+  }
   HttpServerConfig config;
   const api::Service& service;
+  net::io_context blocking_pool;  // handlers of blocking routes
+  net::executor_work_guard<net::io_context::executor_type> blocking_work;
+  std::vector<std::thread> blocking_threads;
   std::atomic<bool> stopping{false};
   std::mutex sessions_mutex;
   std::list<std::weak_ptr<Session>> sessions;
@@ -216,9 +237,9 @@ class Session : public std::enable_shared_from_this<Session> {
     bool ok = true;
     api::Request areq = toApiRequest(req, ok);
     areq.body_file = spool_.path();
-    api::Response aresp = handle(std::move(areq), ok);
-    spool_.remove();  // the handler has stored what it needed (the ingest archives the bytes)
-    write(std::move(aresp), req.version(), req.keep_alive(), req.method() == http::verb::head);
+    // The spool file is removed after the handler: it has stored what it
+    // needed (the ingest archives the bytes).
+    handleBlocking(std::move(areq), ok, req.version(), req.keep_alive(), req.method() == http::verb::head, true);
   }
 
   void onRead(beast::error_code ec, std::size_t) {
@@ -230,8 +251,28 @@ class Session : public std::enable_shared_from_this<Session> {
     const auto& req = parser_->get();
     bool ok = true;
     api::Request areq = toApiRequest(req, ok);
+    const api::RouteInfo* route = ok ? shared_.service.router().match(areq.method, areq.path) : nullptr;
+    if (route && route->blocking) {
+      return handleBlocking(std::move(areq), ok, req.version(), req.keep_alive(), req.method() == http::verb::head);
+    }
     api::Response aresp = handle(std::move(areq), ok);
     write(std::move(aresp), req.version(), req.keep_alive(), req.method() == http::verb::head);
+  }
+
+  // Runs the handler on the blocking pool, then writes the answer back on
+  // this connection's strand. The session (shared_ptr) lives until then, so
+  // a drain waits for it like for any in-flight request.
+  void handleBlocking(api::Request areq, bool ok, unsigned version, bool keep_alive, bool head,
+                      bool remove_spool = false) {
+    net::post(shared_.blocking_pool, [self = shared_from_this(), areq = std::move(areq), ok, version, keep_alive, head,
+                                      remove_spool]() mutable {
+      api::Response aresp = self->handle(std::move(areq), ok);
+      net::post(self->stream_.get_executor(), [self, aresp = std::move(aresp), version, keep_alive, head,
+                                               remove_spool]() mutable {
+        if (remove_spool) self->spool_.remove();
+        self->write(std::move(aresp), version, keep_alive, head);
+      });
+    });
   }
 
   // Runs the handler (synchronously, on this connection's strand) and records the metrics.

@@ -24,6 +24,10 @@ struct HttpServerConfig {
   std::string address = "127.0.0.1";
   unsigned short port = 8080;  // 0 = pick an ephemeral port (tests)
   int threads = 2;
+  // Handlers of blocking routes (uploads, RouteInfo::blocking) run on this
+  // many extra threads, so a 6 MB ingest does not stall the I/O threads
+  // that answer everyone else (bench/RESULTS.md, API load).
+  int blocking_threads = 2;
   std::size_t header_limit = 16 * 1024;                 // bytes
   std::chrono::milliseconds read_timeout{30'000};       // header+body of one request
   std::chrono::milliseconds write_timeout{60'000};      // one response
