@@ -92,6 +92,19 @@ std::vector<StoredElementSet> ElementSetStore::history(std::int64_t norad_id, co
   return out;
 }
 
+Page<StoredElementSet> ElementSetStore::list(std::int64_t norad_id, const PageRequest& page) const {
+  const int limit = clampLimit(page.limit);
+  Statement q = db_.prepare(queries::kElementSetsOfObject);
+  q.bind(1, norad_id).bind(2, page.after_id).bind(3, limit + 1);
+  Page<StoredElementSet> out;
+  while (q.step()) out.items.push_back(read(q));
+  if (static_cast<int>(out.items.size()) > limit) {
+    out.items.pop_back();
+    out.next_after_id = out.items.back().id;
+  }
+  return out;
+}
+
 std::int64_t ElementSetStore::count() const {
   Statement q = db_.prepare("SELECT count(*) FROM element_sets");
   q.step();

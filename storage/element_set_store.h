@@ -13,6 +13,7 @@
 
 #include "core/sgp4/mean_elements.h"
 #include "storage/database.h"
+#include "storage/paging.h"
 
 namespace ogns::storage {
 
@@ -37,6 +38,8 @@ class ElementSetStore {
   std::optional<StoredElementSet> latestForSatellite(std::int64_t satellite_id, const Instant& t) const;
   // Every set of a NORAD id with t0 <= epoch <= t1, by epoch.
   std::vector<StoredElementSet> history(std::int64_t norad_id, const Instant& t0, const Instant& t1) const;
+  // Every set of a NORAD id in ingest order, paged by id (the TLE history of a satellite).
+  Page<StoredElementSet> list(std::int64_t norad_id, const PageRequest& page) const;
   std::int64_t count() const;
 
  private:

@@ -486,6 +486,13 @@ CREATE TABLE element_sets (
 CREATE UNIQUE INDEX element_sets_by_object_epoch ON element_sets(norad_id, epoch_gps);
 CREATE INDEX element_sets_by_file ON element_sets(file_id);
 )sql"},
+      // Who superseded a schedule (the operator who marked it, or who
+      // uploaded its successor): the life cycle records who and when at
+      // every step.
+      {7, "schedule_superseded_by_actor",
+       R"sql(
+ALTER TABLE schedules ADD COLUMN superseded_actor TEXT;
+)sql"},
   };
   return kMigrations;
 }

@@ -129,4 +129,11 @@ std::int64_t ObservationStore::countEpochs(std::int64_t satellite_id) const {
   return q.int64(0);
 }
 
+std::int64_t ObservationStore::countEpochs(std::int64_t satellite_id, const Instant& t0, const Instant& t1) const {
+  Statement q = db_.prepare("SELECT count(*) FROM obs_epochs WHERE satellite_id = ? AND t_gps >= ? AND t_gps < ?");
+  q.bind(1, satellite_id).bind(2, t0.gpsSeconds()).bind(3, t1.gpsSeconds());
+  q.step();
+  return q.int64(0);
+}
+
 }  // namespace ogns::storage

@@ -64,6 +64,8 @@ class ObservationStore {
   ObservationWindow readWindow(std::int64_t satellite_id, const Instant& t0, const Instant& t1) const;
   ObsTypeSet typeSet(std::int64_t id) const;
   std::int64_t countEpochs(std::int64_t satellite_id) const;
+  // The number of stored epochs of the satellite with t0 <= t < t1 (an index range count).
+  std::int64_t countEpochs(std::int64_t satellite_id, const Instant& t0, const Instant& t1) const;
 
  private:
   Database& db_;

@@ -212,4 +212,27 @@ std::vector<std::pair<std::int64_t, std::string>> OdRunStore::runsUsingFile(std:
   return out;
 }
 
+std::optional<OdRunRecord> OdRunStore::latestCovering(std::int64_t satellite_id, const Instant& t0, const Instant& t1,
+                                                      const std::vector<std::string>& methods) const {
+  Statement q = db_.prepare(std::string("SELECT ") + kCols +
+                            " FROM od_runs WHERE satellite_id = ?1 AND method = ?2 AND status = 'succeeded' "
+                            "AND window_start_gps <= ?3 AND window_end_gps >= ?4 ORDER BY id DESC LIMIT 1");
+  for (const std::string& m : methods) {
+    q.reset();
+    q.bind(1, satellite_id).bind(2, m).bind(3, t0.gpsSeconds()).bind(4, t1.gpsSeconds());
+    if (q.step()) {
+      OdRunRecord r = read(q);
+      return get(r.id);  // with its metrics
+    }
+  }
+  return std::nullopt;
+}
+
+std::int64_t OdRunStore::stateCount(std::int64_t run_id) const {
+  Statement q = db_.prepare("SELECT count(*) FROM od_states WHERE run_id = ?");
+  q.bind(1, run_id);
+  q.step();
+  return q.int64(0);
+}
+
 }  // namespace ogns::storage

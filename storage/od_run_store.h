@@ -82,6 +82,13 @@ class OdRunStore {
   Page<OdRunRecord> list(const PageRequest& page, std::optional<std::int64_t> satellite_id = std::nullopt) const;
   std::vector<RunInput> inputs(std::int64_t run_id) const;
   std::vector<OdState> states(std::int64_t run_id, const Instant& t0, const Instant& t1) const;
+  // The latest succeeded run of a satellite by one of `methods` ('rdekf',
+  // 'sps', 'sgp4') whose window covers [t0, t1], preferring the methods in
+  // the order given (the best orbit first). Uses od_runs_by_satellite.
+  std::optional<OdRunRecord> latestCovering(std::int64_t satellite_id, const Instant& t0, const Instant& t1,
+                                            const std::vector<std::string>& methods) const;
+  // The number of states of a run.
+  std::int64_t stateCount(std::int64_t run_id) const;
   // The runs that used a file (what to redo when the file turns out wrong).
   std::vector<std::pair<std::int64_t, std::string>> runsUsingFile(std::int64_t file_id) const;
 

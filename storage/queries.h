@@ -58,6 +58,9 @@ inline constexpr const char* kLatestElementSetBefore =
 inline constexpr const char* kElementSetHistory =
     "SELECT " OGNS_ELEMENT_SET_COLUMNS " FROM element_sets WHERE norad_id = ?1 AND epoch_gps >= ?2 AND epoch_gps <= ?3 "
     "ORDER BY epoch_gps";
+// The element sets of a NORAD id after a cursor id, in id order (paged history).
+inline constexpr const char* kElementSetsOfObject =
+    "SELECT " OGNS_ELEMENT_SET_COLUMNS " FROM element_sets WHERE norad_id = ?1 AND id > ?2 ORDER BY id LIMIT ?3";
 #undef OGNS_ELEMENT_SET_COLUMNS
 
 // States of an OD run with t0 <= t <= t1.

@@ -11,7 +11,7 @@ namespace {
 constexpr const char* kCols =
     "id, satellite_id, run_id, start_gps, stop_gps, buffer_s, ttff_s, min_off_gap_s, receiver_power_w, "
     "ephemeris_epoch_gps, ephemeris_source, on_seconds, duty_cycle, energy_wh, status, created_by, created_at, "
-    "approved_by, approved_at, uploaded_by, uploaded_at, superseded_by, superseded_at";
+    "approved_by, approved_at, uploaded_by, uploaded_at, superseded_by, superseded_at, superseded_actor";
 
 ScheduleRecord read(const Statement& q) {
   ScheduleRecord s;
@@ -38,6 +38,7 @@ ScheduleRecord read(const Statement& q) {
   s.uploaded_at = q.optText(20);
   s.superseded_by = q.optInt64(21);
   s.superseded_at = q.optText(22);
+  s.superseded_actor = q.optText(23);
   return s;
 }
 
@@ -156,9 +157,9 @@ ScheduleRecord ScheduleStore::markUploaded(std::int64_t id, const std::string& w
     }
     Statement sup = db_.prepare(
         "UPDATE schedules SET status = 'superseded', superseded_by = ?, "
-        "superseded_at = strftime('%Y-%m-%dT%H:%M:%fZ','now') "
+        "superseded_at = strftime('%Y-%m-%dT%H:%M:%fZ','now'), superseded_actor = ? "
         "WHERE satellite_id = ? AND status = 'uploaded' AND id != ? AND start_gps < ? AND stop_gps > ?");
-    sup.bind(1, id).bind(2, s.satellite_id).bind(3, id).bind(4, s.stop.gpsSeconds()).bind(5, s.start.gpsSeconds());
+    sup.bind(1, id).bind(2, who).bind(3, s.satellite_id).bind(4, id).bind(5, s.stop.gpsSeconds()).bind(6, s.start.gpsSeconds());
     sup.run();
     Statement q = db_.prepare(
         "UPDATE schedules SET status = 'uploaded', uploaded_by = ?, uploaded_at = strftime('%Y-%m-%dT%H:%M:%fZ','now') "
@@ -167,6 +168,32 @@ ScheduleRecord ScheduleStore::markUploaded(std::int64_t id, const std::string& w
     q.run();
     return require(id);
   });
+}
+
+ScheduleRecord ScheduleStore::supersede(std::int64_t id, const std::string& who) {
+  return db_.transaction([&] {
+    const ScheduleRecord s = require(id);
+    if (s.status != ScheduleStatus::kUploaded) {
+      throw Error(ErrorCode::kConflict, std::string("only an uploaded schedule can be superseded; schedule ") +
+                                            std::to_string(id) + " is " + scheduleStatusName(s.status),
+                  {.field = "status", .expected = "uploaded", .got = scheduleStatusName(s.status)});
+    }
+    Statement q = db_.prepare(
+        "UPDATE schedules SET status = 'superseded', superseded_actor = ?, "
+        "superseded_at = strftime('%Y-%m-%dT%H:%M:%fZ','now') WHERE id = ?");
+    q.bind(1, who).bind(2, id);
+    q.run();
+    return require(id);
+  });
+}
+
+std::optional<ScheduleRecord> ScheduleStore::lastApproved(std::int64_t satellite_id, std::int64_t except_id) const {
+  Statement q = db_.prepare(std::string("SELECT ") + kCols +
+                            " FROM schedules WHERE satellite_id = ? AND id != ? AND approved_at IS NOT NULL "
+                            "ORDER BY approved_at DESC, id DESC LIMIT 1");
+  q.bind(1, satellite_id).bind(2, except_id);
+  if (!q.step()) return std::nullopt;
+  return read(q);
 }
 
 std::optional<ScheduleRecord> ScheduleStore::get(std::int64_t id) const {

@@ -35,6 +35,7 @@ struct ScheduleRecord {
   ScheduleStatus status = ScheduleStatus::kDraft;
   std::string created_by, created_at;
   std::optional<std::string> approved_by, approved_at, uploaded_by, uploaded_at, superseded_at;
+  std::optional<std::string> superseded_actor;  // who marked it superseded (or uploaded its successor)
   std::optional<std::int64_t> superseded_by;
 };
 
@@ -56,6 +57,12 @@ class ScheduleStore {
   // approved -> uploaded; earlier uploaded schedules of the satellite whose
   // horizon overlaps become superseded by this one.
   ScheduleRecord markUploaded(std::int64_t id, const std::string& who);
+  // uploaded -> superseded by an operator (e.g. the satellite was re-planned
+  // outside ogns). Throws Error(kConflict) from any other status.
+  ScheduleRecord supersede(std::int64_t id, const std::string& who);
+  // The satellite's most recently approved schedule other than `except_id`
+  // (approved, uploaded or superseded: every one that was approved).
+  std::optional<ScheduleRecord> lastApproved(std::int64_t satellite_id, std::int64_t except_id) const;
 
   std::optional<ScheduleRecord> get(std::int64_t id) const;
   Page<ScheduleRecord> list(const PageRequest& page, std::optional<std::int64_t> satellite_id = std::nullopt) const;
