@@ -1,0 +1,472 @@
+#include "api/planning_service.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <memory>
+#include <set>
+
+#include "api/json_io.h"
+#include "api/resolve_service.h"
+#include "core/error.h"
+#include "core/flyby/exact_predictor.h"
+#include "core/flyby/sampled_ephemeris.h"
+#include "core/flyby/sgp4_ephemeris.h"
+#include "core/flyby/thesis_runner.h"
+#include "ogns_version.h"
+#include "storage/flyby_store.h"
+#include "storage/od_run_store.h"
+#include "storage/provenance.h"
+#include "storage/satellite_store.h"
+
+namespace ogns::api {
+
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kMaxHorizonS = 14 * 86400.0;
+
+Target coreTarget(const storage::TargetRecord& t, const std::optional<double>& mask_deg) {
+  Target x;
+  x.name = t.name;
+  x.site = Geodetic::fromDegrees(t.lat_deg, t.lon_deg, t.height_m);
+  x.min_elevation_rad = mask_deg.value_or(t.min_elevation_deg) * kDeg;
+  if (t.min_sun_elevation_deg) x.min_sun_elevation_rad = *t.min_sun_elevation_deg * kDeg;
+  return x;
+}
+
+// The OD run's states over [t0, t1] as a SampledEphemeris (cubic, gaps up
+// to 2 min bridged: SPS drops an epoch now and then).
+std::unique_ptr<SampledEphemeris> runEphemeris(storage::Database& db, const storage::OdRunRecord& run,
+                                               const Instant& t0, const Instant& t1) {
+  const auto st = storage::OdRunStore(db).states(run.id, t0, t1);
+  std::vector<TimedStateItrf> samples;
+  samples.reserve(st.size());
+  bool all_v = true;
+  for (const auto& s : st) {
+    TimedStateItrf x;
+    x.t = s.t;
+    x.s.r_m = s.r_itrf_m;
+    if (s.v_itrf_mps) x.s.v_mps = *s.v_itrf_mps;
+    all_v = all_v && s.v_itrf_mps.has_value();
+    samples.push_back(x);
+  }
+  for (auto& x : samples) x.has_velocity = all_v;
+  OrbitInterpolationOptions o;
+  o.order = 3;
+  o.max_gap_s = 120.0;
+  if (samples.size() < 4) {
+    throw Error(ErrorCode::kUnprocessable,
+                "OD run " + std::to_string(run.id) + " has fewer than 4 states in the window: choose a window inside "
+                "the run's, or another source",
+                {.field = "run", .got = std::to_string(run.id)});
+  }
+  return std::make_unique<SampledEphemeris>(std::move(samples), run.method + " run " + std::to_string(run.id), o);
+}
+
+storage::OdRunRecord orbitRun(storage::Database& db, const FlybyRequest& r) {
+  storage::OdRunStore runs(db);
+  if (r.run_id) {
+    auto run = runs.get(*r.run_id);
+    if (!run) throw Error(ErrorCode::kNotFound, "no OD run with this id", {.field = "run", .got = std::to_string(*r.run_id)});
+    if (run->satellite_id != r.satellite_id) {
+      throw Error(ErrorCode::kInvalidArgument, "OD run " + std::to_string(run->id) + " is of another satellite",
+                  {.field = "run", .got = std::to_string(run->id)});
+    }
+    if (run->status != storage::RunStatus::kSucceeded || run->method == "flyby") {
+      throw Error(ErrorCode::kUnprocessable, "OD run " + std::to_string(run->id) + " is not a succeeded orbit run",
+                  {.field = "run", .expected = "a succeeded sps/rdekf/sgp4 run", .got = storage::runStatusName(run->status)});
+    }
+    return *run;
+  }
+  auto run = runs.latestCovering(r.satellite_id, r.start, r.stop, {"rdekf", "sps"});
+  if (!run) {
+    throw Error(ErrorCode::kUnprocessable,
+                "no succeeded OD run of the satellite covers " + r.start.toIso8601(0) + " .. " + r.stop.toIso8601(0) +
+                    ": start one (POST /v1/od-runs), name one with run=, or use source=sgp4",
+                {.field = "source", .got = r.source});
+  }
+  return *run;
+}
+
+}  // namespace
+
+FlybyPrediction predictFlybys(storage::Database& db, const FlybyRequest& r) {
+  checkWindow(r.start, r.stop, kMaxHorizonS, "window");
+  FlybyPrediction p;
+  for (const auto& t : r.targets) {
+    p.targets.push_back(coreTarget(t, r.mask_deg));
+    p.target_ids.push_back(t.id);
+  }
+  const bool use_run = r.source == "od" || (r.source == "thesis" && r.run_id);
+  std::unique_ptr<ItrfEphemeris> eph;
+  double period_s = 0.0;
+  Instant t0 = r.start, t1 = r.stop;
+  if (use_run) {
+    const storage::OdRunRecord run = orbitRun(db, r);
+    auto s = runEphemeris(db, run, r.start, r.stop);
+    t0 = std::max(r.start, s->begin());
+    t1 = std::min(r.stop, s->end());
+    if (!(t0 < t1)) {
+      throw Error(ErrorCode::kUnprocessable, "OD run " + std::to_string(run.id) + " does not cover the window",
+                  {.field = "run", .got = std::to_string(run.id)});
+    }
+    p.orbit_run_id = run.id;
+    p.ephemeris_source = s->name();
+    p.ephemeris_epoch = s->end();
+    // Along-track timing error of an OD orbit inside its own span: metres
+    // at 7.6 km/s are milliseconds; 10 ms covers an SPS orbit's tails.
+    p.timing = {0.01, 0.0, 0.0, 3.0};
+    eph = std::move(s);
+  } else {
+    auto sat = storage::SatelliteStore(db).get(r.satellite_id);
+    if (!sat || !sat->norad_id) {
+      throw Error(ErrorCode::kUnprocessable,
+                  "SGP4 needs the satellite's NORAD id: set it (PATCH /v1/satellites/{id}) or use source=od",
+                  {.field = "source", .got = r.source});
+    }
+    p.elements = storage::ElementSetStore(db).latestBefore(*sat->norad_id, r.start);
+    if (!p.elements) {
+      throw Error(ErrorCode::kUnprocessable,
+                  "no element set of NORAD " + std::to_string(*sat->norad_id) + " with an epoch before " +
+                      r.start.toIso8601(0) + ": upload a TLE/OMM (POST /v1/files) or use source=od",
+                  {.field = "start", .got = r.start.toIso8601(0)});
+    }
+    auto s = std::make_unique<Sgp4Ephemeris>(p.elements->elements, r.start, r.stop);
+    p.ephemeris_source = s->describe();
+    p.ephemeris_epoch = p.elements->elements.epoch();
+    period_s = s->periodSeconds();
+    // SGP4 from a TLE: ~0.1 s at the epoch growing ~0.5 s/day (cmd_plan defaults).
+    p.timing = {0.1, 0.5, 0.0, 3.0};
+    eph = std::move(s);
+  }
+  if (r.source == "thesis") {
+    p.predictor = "thesis";
+    ThesisPredictorConfig cfg;
+    if (period_s > 0) cfg.initial_period_s = period_s;
+    auto pred = runThesisPredictor(*eph, p.targets, t0, t1, 1.0, cfg);
+    std::erase_if(pred, [&](const ThesisPrediction& x) { return !(x.pass.rise < t1) || x.pass.set < x.pass.rise; });
+    p.passes = passesOf(pred);
+  } else {
+    p.predictor = "exact";
+    p.passes = findPassesExact(*eph, p.targets, t0, t1);
+  }
+  return p;
+}
+
+FlybyRequest flybyRequestFromQuery(storage::Database& db, const std::map<std::string, std::string>& q) {
+  auto get = [&](const char* k) -> const std::string* {
+    auto it = q.find(k);
+    return it == q.end() ? nullptr : &it->second;
+  };
+  for (const auto& [k, v] : q) {
+    static const std::set<std::string> known = {"satellite", "targets", "start", "end", "source", "run", "mask_deg"};
+    if (!known.count(k)) {
+      throw Error(ErrorCode::kInvalidArgument, "unknown query parameter '" + k + "'",
+                  {.field = k, .expected = "satellite, targets, start, end, source, run, mask_deg"});
+    }
+  }
+  FlybyRequest r;
+  if (!get("satellite")) throw Error(ErrorCode::kInvalidArgument, "missing ?satellite=", {.field = "satellite"});
+  r.satellite_id = resolveSatelliteText(db, *get("satellite"), "satellite").id;
+  if (!get("targets")) throw Error(ErrorCode::kInvalidArgument, "missing ?targets=a,b", {.field = "targets"});
+  r.targets = resolveTargets(db, splitList(*get("targets")), "targets");
+  for (const char* k : {"start", "end"}) {
+    if (!get(k)) throw Error(ErrorCode::kInvalidArgument, std::string("missing ?") + k + "=ISO time", {.field = k});
+  }
+  try {
+    r.start = Instant::parseIso8601(*get("start"));
+    r.stop = Instant::parseIso8601(*get("end"));
+  } catch (const Error& e) {
+    throw Error(ErrorCode::kInvalidArgument, "bad time: " + e.message(), {.field = "start/end", .expected = "ISO 8601 UTC"});
+  }
+  r.source = get("source") ? *get("source") : "sgp4";
+  if (r.source != "od" && r.source != "sgp4" && r.source != "thesis") {
+    throw Error(ErrorCode::kInvalidArgument, "unknown source", {.field = "source", .expected = "od | sgp4 | thesis", .got = r.source});
+  }
+  if (get("run")) r.run_id = pathId(*get("run"), "run");
+  if (get("mask_deg")) {
+    char* end = nullptr;
+    const double m = std::strtod(get("mask_deg")->c_str(), &end);
+    if (end == get("mask_deg")->c_str() || *end != '\0' || !(m >= 0 && m <= 90)) {
+      throw Error(ErrorCode::kInvalidArgument, "mask_deg must be a number in [0, 90]", {.field = "mask_deg", .got = *get("mask_deg")});
+    }
+    r.mask_deg = m;
+  }
+  return r;
+}
+
+ScheduleRequest parseScheduleRequest(storage::Database& db, const Json& body, const std::string& created_by) {
+  rejectUnknownFields(body, {"satellite", "targets", "horizon", "buffer_s", "ttff_s", "mask_deg", "source", "run",
+                             "min_off_gap_s"});
+  ScheduleRequest r;
+  r.created_by = created_by;
+  if (!body.contains("satellite")) throw Error(ErrorCode::kInvalidArgument, "missing member 'satellite'", {.field = "satellite"});
+  r.flybys.satellite_id = resolveSatellite(db, body["satellite"], "satellite").id;
+  if (!body.contains("targets") || !body["targets"].is_array()) {
+    throw Error(ErrorCode::kInvalidArgument, "'targets' must be an array of target names or ids", {.field = "targets"});
+  }
+  std::vector<std::string> names;
+  for (const Json& t : body["targets"]) {
+    if (t.is_number_integer()) names.push_back(std::to_string(t.get<std::int64_t>()));
+    else if (t.is_string()) names.push_back(t.get<std::string>());
+    else throw Error(ErrorCode::kInvalidArgument, "a target is a name or an id", {.field = "targets", .got = t.dump()});
+  }
+  r.flybys.targets = resolveTargets(db, names, "targets");
+  if (!body.contains("horizon") || !body["horizon"].is_object()) {
+    throw Error(ErrorCode::kInvalidArgument, "missing member 'horizon' {\"start\": ISO, \"end\": ISO}", {.field = "horizon"});
+  }
+  rejectUnknownFields(body["horizon"], {"start", "end"});
+  r.flybys.start = requireTime(body["horizon"], "start");
+  r.flybys.stop = requireTime(body["horizon"], "end");
+  checkWindow(r.flybys.start, r.flybys.stop, kMaxHorizonS, "horizon");
+  r.buffer_s = optionalNumber(body, "buffer_s", 0, 3600).value_or(60.0);
+  r.ttff_s = optionalNumber(body, "ttff_s", 0, 3600);
+  r.min_off_gap_s = optionalNumber(body, "min_off_gap_s", 0, 86400).value_or(600.0);
+  r.flybys.mask_deg = optionalNumber(body, "mask_deg", 0, 90);
+  r.flybys.source = optionalString(body, "source", 10).value_or("sgp4");
+  if (r.flybys.source != "od" && r.flybys.source != "sgp4" && r.flybys.source != "thesis") {
+    throw Error(ErrorCode::kInvalidArgument, "unknown source",
+                {.field = "source", .expected = "od | sgp4 | thesis", .got = r.flybys.source});
+  }
+  r.flybys.run_id = optionalInteger(body, "run", 1, INT64_MAX);
+  return r;
+}
+
+storage::ScheduleRecord createSchedule(storage::Database& db, const ScheduleRequest& r) {
+  auto sat = storage::SatelliteStore(db).get(r.flybys.satellite_id);
+  if (!sat) throw Error(ErrorCode::kNotFound, "no satellite with this id", {.field = "satellite"});
+  const double ttff = r.ttff_s.value_or(sat->ttff_s);
+  // Predict one window lead beyond the horizon on both sides, so that a
+  // flyby just after the start or the stop still gets its window (cmd_plan).
+  const double lead_s = r.buffer_s + ttff + 600.0;
+  FlybyRequest fr = r.flybys;
+  fr.start = r.flybys.start - Duration::seconds(lead_s);
+  fr.stop = r.flybys.stop + Duration::seconds(lead_s);
+  if (r.flybys.source == "od" || (r.flybys.source == "thesis" && r.flybys.run_id)) {
+    // An OD orbit is not extrapolated: the horizon is clipped to the run's span.
+    storage::OdRunStore runs(db);
+    const auto run = r.flybys.run_id ? runs.get(*r.flybys.run_id)
+                                     : runs.latestCovering(fr.satellite_id, r.flybys.start, r.flybys.stop, {"rdekf", "sps"});
+    if (run && run->window_start_gps && run->window_end_gps) {
+      fr.start = std::max(fr.start, Instant::fromGpsSeconds(*run->window_start_gps));
+      fr.stop = std::min(fr.stop, Instant::fromGpsSeconds(*run->window_end_gps));
+      fr.run_id = run->id;
+    }
+  }
+  const FlybyPrediction p = predictFlybys(db, fr);
+
+  ScheduleParameters sp;
+  sp.buffer_s = r.buffer_s;
+  sp.ttff_s = ttff;
+  sp.min_off_gap_s = r.min_off_gap_s;
+  sp.receiver_power_w = sat->receiver_power_w;
+  sp.timing = p.timing;
+  sp.ephemeris_epoch = p.ephemeris_epoch;
+  sp.ephemeris_source = p.ephemeris_source;
+  const DutyCycleSchedule s = buildDutyCycleSchedule(p.passes, p.targets, r.flybys.start, r.flybys.stop, sp);
+
+  Json targets = Json::array();
+  for (std::size_t i = 0; i < p.targets.size(); ++i) {
+    targets.push_back({{"id", p.target_ids[i]},
+                       {"name", p.targets[i].name},
+                       {"min_elevation_deg", p.targets[i].min_elevation_rad / kDeg}});
+  }
+  const Json config{{"source", r.flybys.source},
+                    {"predictor", p.predictor},
+                    {"ephemeris", p.ephemeris_source},
+                    {"window", {{"start", fr.start.toIso8601(3)}, {"end", fr.stop.toIso8601(3)}}},
+                    {"targets", targets},
+                    {"mask_deg", r.flybys.mask_deg ? Json(*r.flybys.mask_deg) : Json(nullptr)},
+                    {"schedule",
+                     {{"horizon", {{"start", r.flybys.start.toIso8601(3)}, {"end", r.flybys.stop.toIso8601(3)}}},
+                      {"buffer_s", r.buffer_s},
+                      {"ttff_s", ttff},
+                      {"min_off_gap_s", r.min_off_gap_s},
+                      {"timing", {{"sigma0_s", p.timing.sigma0_s}, {"rate_s_per_day", p.timing.rate_s_per_day},
+                                  {"k_sigma", p.timing.k_sigma}}}}}};
+  return db.transaction([&] {
+    storage::OdRunStore runs(db);
+    storage::NewOdRun nr;
+    nr.satellite_id = sat->id;
+    nr.method = "flyby";
+    nr.config_json = config.dump();
+    nr.software_version = std::string("ogns ") + OGNS_VERSION + " (" + OGNS_GIT_COMMIT + ")";
+    nr.parent_run_id = p.orbit_run_id;
+    nr.window_start_gps = fr.start.gpsSeconds();
+    nr.window_end_gps = fr.stop.gpsSeconds();
+    nr.created_by = r.created_by;
+    if (p.elements) nr.inputs.push_back({p.elements->file_id, "elements"});
+    const storage::OdRunRecord run = runs.create(nr);
+    const std::vector<std::int64_t> ids = storage::FlybyStore(db).insert(run.id, p.passes, p.target_ids);
+    runs.setMetric(run.id, "flybys", static_cast<double>(p.passes.size()));
+    runs.finish(run.id, storage::RunStatus::kSucceeded, std::to_string(p.passes.size()) + " flybys (" + p.predictor + ")");
+    // The flyby behind each reason of each window.
+    std::vector<std::vector<std::int64_t>> flyby_ids;
+    for (const ReceiverWindow& w : s.windows) {
+      std::vector<std::int64_t> per;
+      for (const WindowReason& reason : w.reasons) {
+        std::optional<std::int64_t> id;
+        for (std::size_t i = 0; i < p.passes.size(); ++i) {
+          if (p.passes[i].target == reason.target && std::abs((p.passes[i].rise - reason.rise).toSeconds()) < 1e-3) {
+            id = ids[i];
+            break;
+          }
+        }
+        if (!id) throw Error(ErrorCode::kInternal, "a schedule window's flyby is not among the predicted ones");
+        per.push_back(*id);
+      }
+      flyby_ids.push_back(std::move(per));
+    }
+    return storage::ScheduleStore(db).createDraft(sat->id, run.id, s, flyby_ids, r.created_by);
+  });
+}
+
+Json passJson(const Pass& p, const std::string& target_name, std::int64_t target_id) {
+  return Json{{"target", target_name},
+              {"target_id", target_id},
+              {"rise", p.rise.toIso8601(3)},
+              {"culmination", p.culmination.toIso8601(3)},
+              {"set", p.set.toIso8601(3)},
+              {"duration_s", p.durationSeconds()},
+              {"max_elevation_deg", p.max_elevation_rad / kDeg},
+              {"starts_at_window", p.starts_at_window},
+              {"ends_at_window", p.ends_at_window},
+              {"sun_clipped", p.sun_clipped}};
+}
+
+Json toJson(const storage::ScheduleRecord& s) {
+  auto opt = [](const std::optional<std::string>& v) { return v ? Json(*v) : Json(nullptr); };
+  return Json{{"id", s.id},
+              {"satellite_id", s.satellite_id},
+              {"run_id", s.run_id},
+              {"horizon", {{"start", s.start.toIso8601(3)}, {"end", s.stop.toIso8601(3)}}},
+              {"buffer_s", s.buffer_s},
+              {"ttff_s", s.ttff_s},
+              {"min_off_gap_s", s.min_off_gap_s},
+              {"receiver_power_w", s.receiver_power_w},
+              {"ephemeris_epoch", s.ephemeris_epoch.toIso8601(3)},
+              {"ephemeris_source", s.ephemeris_source},
+              {"on_seconds", s.on_seconds},
+              {"duty_cycle", s.duty_cycle},
+              {"energy_wh", s.energy_wh},
+              {"status", storage::scheduleStatusName(s.status)},
+              {"created_by", s.created_by},
+              {"created_at", s.created_at},
+              {"approved_by", opt(s.approved_by)},
+              {"approved_at", opt(s.approved_at)},
+              {"uploaded_by", opt(s.uploaded_by)},
+              {"uploaded_at", opt(s.uploaded_at)},
+              {"superseded_by", s.superseded_by ? Json(*s.superseded_by) : Json(nullptr)},
+              {"superseded_actor", opt(s.superseded_actor)},
+              {"superseded_at", opt(s.superseded_at)}};
+}
+
+namespace {
+
+Json windowsJson(storage::Database& db, const std::vector<storage::StoredWindow>& windows) {
+  storage::TargetStore targets(db);
+  Json a = Json::array();
+  for (const auto& w : windows) {
+    Json reasons = Json::array();
+    for (std::size_t k = 0; k < w.window.reasons.size(); ++k) {
+      const WindowReason& r = w.window.reasons[k];
+      auto t = targets.get(static_cast<std::int64_t>(r.target));
+      reasons.push_back({{"flyby_id", w.flyby_ids[k]},
+                         {"target_id", r.target},
+                         {"target", t ? t->name : std::string()},
+                         {"rise", r.rise.toIso8601(3)},
+                         {"set", r.set.toIso8601(3)},
+                         {"max_elevation_deg", r.max_elevation_rad / kDeg},
+                         {"margin_s", r.margin_s}});
+    }
+    a.push_back({{"gps_on", w.window.gps_on.toIso8601(3)},
+                 {"fine_start", w.window.fine_start.toIso8601(3)},
+                 {"fine_end", w.window.fine_end.toIso8601(3)},
+                 {"gps_off", w.window.gps_off.toIso8601(3)},
+                 {"on_s", w.window.onSeconds()},
+                 {"reasons", reasons}});
+  }
+  return a;
+}
+
+Json tracedInputsJson(const std::vector<storage::TracedInput>& in) {
+  Json a = Json::array();
+  for (const auto& i : in) {
+    a.push_back({{"file_id", i.file_id}, {"role", i.role}, {"original_name", i.original_name},
+                 {"sha256", storage::toHex(i.sha256)}, {"format", i.format}});
+  }
+  return a;
+}
+
+}  // namespace
+
+Json scheduleDetail(storage::Database& db, std::int64_t id) {
+  const storage::ScheduleTrace trace = storage::traceSchedule(db, id);
+  Json j = toJson(trace.schedule);
+  storage::ScheduleStore store(db);
+  j["windows"] = windowsJson(db, store.windows(id));
+  Json runs = Json::array();
+  for (const auto& tr : trace.runs) {
+    runs.push_back({{"run_id", tr.run.id},
+                    {"method", tr.run.method},
+                    {"depth", tr.depth},
+                    {"status", storage::runStatusName(tr.run.status)},
+                    {"software_version", tr.run.software_version},
+                    {"inputs", tracedInputsJson(tr.inputs)}});
+  }
+  j["provenance"] = {{"runs", runs}, {"inputs", tracedInputsJson(trace.all_inputs)}};
+  j["links"] = {{"commands", "/v1/schedules/" + std::to_string(id) + "/commands"},
+                {"diff", "/v1/schedules/" + std::to_string(id) + "/diff"}};
+  return j;
+}
+
+Json scheduleDiff(storage::Database& db, std::int64_t id) {
+  storage::ScheduleStore store(db);
+  auto s = store.get(id);
+  if (!s) throw Error(ErrorCode::kNotFound, "no schedule with this id", {.field = "id", .got = std::to_string(id)});
+  const auto prev = store.lastApproved(s->satellite_id, id);
+  const auto mine = store.windows(id);
+  Json j{{"schedule_id", id}};
+  j["against"] = prev ? Json(prev->id) : Json(nullptr);
+  Json added = Json::array(), removed = Json::array(), moved = Json::array();
+  std::vector<storage::StoredWindow> theirs;
+  if (prev) theirs = store.windows(prev->id);
+  std::vector<bool> matched(theirs.size(), false);
+  auto span = [](const ReceiverWindow& w) {
+    return Json{{"gps_on", w.gps_on.toIso8601(3)}, {"gps_off", w.gps_off.toIso8601(3)}, {"on_s", w.onSeconds()}};
+  };
+  std::size_t unchanged = 0;
+  for (const auto& w : mine) {
+    // The earlier window overlapping this one (if any) is its counterpart.
+    std::optional<std::size_t> k;
+    for (std::size_t i = 0; i < theirs.size(); ++i) {
+      if (!matched[i] && theirs[i].window.gps_on < w.window.gps_off && w.window.gps_on < theirs[i].window.gps_off) {
+        k = i;
+        break;
+      }
+    }
+    if (!k) {
+      added.push_back(span(w.window));
+      continue;
+    }
+    matched[*k] = true;
+    const double d_on = (w.window.gps_on - theirs[*k].window.gps_on).toSeconds();
+    const double d_off = (w.window.gps_off - theirs[*k].window.gps_off).toSeconds();
+    if (std::abs(d_on) < 1.0 && std::abs(d_off) < 1.0) {
+      ++unchanged;
+    } else {
+      moved.push_back({{"from", span(theirs[*k].window)}, {"to", span(w.window)}, {"gps_on_shift_s", d_on},
+                       {"gps_off_shift_s", d_off}});
+    }
+  }
+  for (std::size_t i = 0; i < theirs.size(); ++i) {
+    if (!matched[i]) removed.push_back(span(theirs[i].window));
+  }
+  j["windows"] = {{"added", added}, {"removed", removed}, {"moved", moved}, {"unchanged", unchanged}};
+  j["on_seconds"] = {{"this", s->on_seconds}, {"against", prev ? Json(prev->on_seconds) : Json(nullptr)}};
+  return j;
+}
+
+}  // namespace ogns::api

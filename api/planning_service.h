@@ -1,0 +1,89 @@
+#pragma once
+// Flyby prediction and duty-cycle planning over stored orbits: the work
+// behind GET /v1/flybys and POST /v1/schedules.
+//
+// Ephemeris by `source`:
+//   od     the states of an OD run (the given one, else the satellite's
+//          latest succeeded RDEKF run covering the window, else SPS), as a
+//          SampledEphemeris (cubic interpolation, sampled_ephemeris.h's
+//          advice for filter output), exact predictor;
+//   sgp4   SGP4 from the satellite's latest element set before the window
+//          start, exact predictor (core/flyby/exact_predictor.h);
+//   thesis the thesis's onboard coarse + fine predictor (Algorithms
+//          4.1-4.3, core/flyby/thesis_runner.h) at 1 s on the OD run's
+//          states when `run` is given, else on SGP4.
+// A schedule's flybys are stored (flyby_store) under a run of method
+// 'flyby' whose parent is the OD run used (or which lists the element-set
+// file it propagated): the schedule -> flyby run -> OD run -> files chain
+// that storage::traceSchedule returns.
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/flyby/pass.h"
+#include "core/flyby/target.h"
+#include "core/ogns/duty_cycle_schedule.h"
+#include "storage/database.h"
+#include "storage/element_set_store.h"
+#include "storage/schedule_store.h"
+#include "storage/target_store.h"
+
+namespace ogns::api {
+
+struct FlybyRequest {
+  std::int64_t satellite_id = 0;
+  std::vector<storage::TargetRecord> targets;
+  Instant start, stop;
+  std::string source = "sgp4";  // od | sgp4 | thesis
+  std::optional<std::int64_t> run_id;
+  std::optional<double> mask_deg;  // overrides the targets' own masks
+};
+
+struct FlybyPrediction {
+  std::vector<Pass> passes;  // pass.target indexes `targets`
+  std::vector<Target> targets;
+  std::vector<std::int64_t> target_ids;
+  std::string predictor;         // "exact" | "thesis"
+  std::string ephemeris_source;  // "rdekf run 3 (...)", "sgp4:27391 epoch ..."
+  Instant ephemeris_epoch;
+  std::optional<std::int64_t> orbit_run_id;
+  std::optional<storage::StoredElementSet> elements;
+  TimingUncertainty timing;  // along-track timing uncertainty of that ephemeris
+};
+
+// Throws Error(kUnprocessable) when no orbit of the source covers the window
+// (saying what to upload or run), kNotFound for an unknown run.
+FlybyPrediction predictFlybys(storage::Database& db, const FlybyRequest& r);
+
+struct ScheduleRequest {
+  FlybyRequest flybys;  // its window is the horizon
+  double buffer_s = 60.0;
+  std::optional<double> ttff_s;  // default: the satellite's
+  double min_off_gap_s = 600.0;
+  std::string created_by = "api";
+};
+
+// Validates a POST /v1/schedules body {satellite, targets, horizon {start,
+// end}, buffer_s, ttff_s, mask_deg, source, run, min_off_gap_s}.
+ScheduleRequest parseScheduleRequest(storage::Database& db, const nlohmann::json& body, const std::string& created_by);
+// Also used by GET /v1/flybys for its query parameters.
+FlybyRequest flybyRequestFromQuery(storage::Database& db, const std::map<std::string, std::string>& query);
+
+// Predicts the flybys around the horizon, stores them under a new 'flyby'
+// run, builds the schedule (core/ogns/duty_cycle_schedule.h) and stores it
+// as a draft linked to those flybys — one transaction.
+storage::ScheduleRecord createSchedule(storage::Database& db, const ScheduleRequest& r);
+
+nlohmann::json passJson(const Pass& p, const std::string& target_name, std::int64_t target_id);
+nlohmann::json toJson(const storage::ScheduleRecord& s);
+// The schedule with its windows, commands and provenance chain.
+nlohmann::json scheduleDetail(storage::Database& db, std::int64_t id);
+// Windows and commands added / removed / moved against the satellite's last
+// approved schedule.
+nlohmann::json scheduleDiff(storage::Database& db, std::int64_t id);
+
+}  // namespace ogns::api
