@@ -1,13 +1,17 @@
 // The job kinds this build can execute. Each executor lives in api/ (pure,
 // with progress and cancellation through JobContext); this file only lists
 // them. Kinds not listed fail with "unknown job kind".
+//
+//   od_run   an OD run (SPS, RDEKF, SGP4) queued by POST /v1/od-runs:
+//            api/od_run_service.h executeOdRunJob -> runOdRun
 
 #include "api/job_runner.h"
+#include "api/od_run_service.h"
 
 namespace ogns::server {
 
 void registerBuiltinJobs(api::JobRegistry& registry) {
-  (void)registry;  // OD runs, planning and reprocessing register here as they land.
+  registry.add("od_run", &api::executeOdRunJob);
 }
 
 }  // namespace ogns::server
