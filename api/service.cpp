@@ -17,6 +17,9 @@ Service::Service(ServiceConfig config, storage::Database db, std::chrono::system
   addJobRoutes(router_, *ctx_);
   addTokenRoutes(router_, *ctx_);
   addFileRoutes(router_, *ctx_);
+  addOdRunRoutes(router_, *ctx_);
+  addFlybyRoutes(router_, *ctx_);
+  addScheduleRoutes(router_, *ctx_);
 }
 
 namespace {

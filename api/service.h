@@ -68,5 +68,8 @@ void addTargetRoutes(Router& r, ServiceContext& ctx);
 void addJobRoutes(Router& r, ServiceContext& ctx);
 void addTokenRoutes(Router& r, ServiceContext& ctx);
 void addFileRoutes(Router& r, ServiceContext& ctx);
+void addOdRunRoutes(Router& r, ServiceContext& ctx);     // also /v1/satellites/{id}/state and /tles
+void addFlybyRoutes(Router& r, ServiceContext& ctx);
+void addScheduleRoutes(Router& r, ServiceContext& ctx);
 
 }  // namespace ogns::api
