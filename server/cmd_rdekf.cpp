@@ -24,6 +24,7 @@
 #include "core/orbit/measurement_schedule.h"
 #include "core/orbit/rdekf_evaluation.h"
 #include "core/orbit/rdekf_run.h"
+#include "core/orbit/rdekf_sps.h"
 #include "server/cmd_rdekf_inputs.h"
 #include "server/command_registry.h"
 
@@ -39,7 +40,8 @@ struct RdekfOptions {
   double meas_interval = 0.0;  // 0 = every epoch
   std::string schedule;
   double ttff = 180.0;
-  std::string ic = "truth";
+  std::string ic = "sps-tdcp";
+  std::string reinit = "sps";
   std::vector<double> ic_error{10.0, 0.1};  // truth IC: 3D position [m] and velocity [m/s] offsets
   std::string tle;
   std::int64_t norad = 0;
@@ -80,30 +82,37 @@ class Progress {
   bool shown_ = false;
 };
 
-orbit::InitialCondition makeInitialCondition(const RdekfOptions& o, const rdekf::Observations& obs,
-                                             const rdekf::Truth* truth, const Instant& first) {
+orbit::InitialCondition makeInitialCondition(const RdekfOptions& o, const std::vector<SpsEpoch>& sps_epochs,
+                                             std::size_t first, const rdekf::Observations& obs,
+                                             const EphemerisSource& eph, const orbit::SpsFixOptions& sps,
+                                             const rdekf::Truth* truth) {
+  const Instant t0 = sps_epochs[first].t_tag;
   if (o.ic == "truth") {
     if (!truth) {
       throw Error(ErrorCode::kInvalidArgument, "--ic truth needs --truth FILE (the truth orbit to start from)",
                   ErrorContext{"", 0, 0, "ic", "--truth FILE", "none"});
     }
-    return rdekf::truthInitialCondition(*truth, first, o.ic_error.size() > 0 ? o.ic_error[0] : 0.0,
+    return rdekf::truthInitialCondition(*truth, t0, o.ic_error.size() > 0 ? o.ic_error[0] : 0.0,
                                         o.ic_error.size() > 1 ? o.ic_error[1] : 0.0);
   }
-  (void)obs;
+  if ((o.ic == "sgp4" || o.ic == "sps-sgp4") && o.tle.empty()) {
+    throw Error(ErrorCode::kInvalidArgument, "--ic " + o.ic + " needs --tle FILE (the satellite's two-line elements)",
+                ErrorContext{"", 0, 0, "tle", "--tle FILE", "none"});
+  }
   if (o.ic == "sgp4") {
-    if (o.tle.empty()) {
-      throw Error(ErrorCode::kInvalidArgument, "--ic sgp4 needs --tle FILE (the satellite's two-line elements)",
-                  ErrorContext{"", 0, 0, "tle", "--tle FILE", "none"});
-    }
-    const rdekf::Sgp4State s = rdekf::sgp4StateAt(o.tle, first, o.norad);
-    orbit::InitialCondition ic = orbit::initialFromSgp4(first, s.state);
+    const rdekf::Sgp4State s = rdekf::sgp4StateAt(o.tle, t0, o.norad);
+    orbit::InitialCondition ic = orbit::initialFromSgp4(t0, s.state);
     ic.description = s.description + "; " + ic.description;
     return ic;
   }
-  throwNotImplemented("--ic " + o.ic +
-                      ": SPS (core/gnss/sps.h, thesis Algorithm 3.2) is not merged into this branch yet; use --ic "
-                      "truth --truth FILE for now");
+  orbit::Sgp4StateFunction sgp4;
+  if (!o.tle.empty()) {
+    sgp4 = [&o](const Instant& t) -> std::optional<StateItrf> { return rdekf::sgp4StateAt(o.tle, t, o.norad).state; };
+  }
+  const orbit::InitialConditionKind kind = o.ic == "sps"        ? orbit::InitialConditionKind::kSps
+                                           : o.ic == "sps-sgp4" ? orbit::InitialConditionKind::kSpsSgp4
+                                                                : orbit::InitialConditionKind::kSpsCarrierPhase;
+  return orbit::spsInitialCondition(sps_epochs, first, obs.sps_availability, eph, sps, kind, sgp4);
 }
 
 // The column names shared with `ogns sps` come first (gps_week .. residual_rms_m,
@@ -221,8 +230,13 @@ void runRdekfCommand(const RdekfOptions& o) {
   // The arc frame at the start (no EOP in the shared data: UT1 = UTC, no polar motion).
   const orbit::ArcFrame frame(start, EarthOrientation{});
   std::vector<orbit::MeasurementEpoch> epochs;
-  for (const orbit::MeasurementEpoch& e : obs.epochs) {
-    if (!(e.t < start) && !(stop < e.t)) epochs.push_back(e);
+  std::vector<SpsEpoch> sps_epochs;  // parallel to epochs
+  for (std::size_t k = 0; k < obs.epochs.size(); ++k) {
+    const orbit::MeasurementEpoch& e = obs.epochs[k];
+    if (!(e.t < start) && !(stop < e.t)) {
+      epochs.push_back(e);
+      sps_epochs.push_back(obs.sps_epochs[k]);
+    }
   }
   if (epochs.empty()) {
     throw Error(ErrorCode::kUnprocessable, "no observation epoch between --start and --stop",
@@ -245,7 +259,22 @@ void runRdekfCommand(const RdekfOptions& o) {
     throw Error(ErrorCode::kUnprocessable, "the schedule allows no observation epoch in the span",
                 ErrorContext{o.schedule, 0, 0, "schedule", "a window after the first fix", schedule.describe()});
   }
-  const orbit::InitialCondition ic = makeInitialCondition(o, obs, truth.get(), epochs[i0].t);
+  orbit::SpsFixOptions sps_options;
+  sps_options.antenna_up_m = config.antenna_up_m;
+  const orbit::InitialCondition ic = makeInitialCondition(o, sps_epochs, i0, obs, *eph, sps_options, truth.get());
+  // SPS fixes where the receiver tracks or a fix is scheduled, to restart
+  // from after a divergence (about 0.1 s for a day of 10 s epochs).
+  orbit::SpsFixSeries reinit_fixes;
+  if (o.reinit == "sps") {
+    progress.line("SPS fixes for re-initialisation");
+    std::size_t k = 0;
+    reinit_fixes = orbit::computeSpsFixes(sps_epochs, obs.sps_availability, *eph, sps_options, [&](const Instant& t) {
+      while (k < times.size() && times[k] < t) ++k;
+      const bool scheduled = k < times.size() && times[k] == t && sel[k];
+      return scheduled || schedule.receiverTracking(t);
+    });
+  }
+  const orbit::SpsFixReinit reinit(reinit_fixes);
 
   orbit::RdekfRunOptions ro;
   ro.start = start;
@@ -257,7 +286,8 @@ void runRdekfCommand(const RdekfOptions& o) {
   ro.progress = [&](double f) { progress.fraction("filtering", f); };
   progress.line(config.describe() + "; " + schedule.describe() + "; IC " + ic.description);
   const auto t0 = std::chrono::steady_clock::now();
-  const orbit::RdekfRunResult run = orbit::runRdekf(config, frame, epochs, schedule, ic, ro);
+  const orbit::RdekfRunResult run = orbit::runRdekf(config, frame, epochs, schedule, ic, ro,
+                                                        o.reinit == "sps" ? &reinit : nullptr);
   const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   progress.done();
 
@@ -282,6 +312,9 @@ void runRdekfCommand(const RdekfOptions& o) {
   j["schedule"] = run.schedule;
   j["duty_cycle"] = run.duty_cycle;
   j["initial_condition"] = ic.description;
+  j["initial_condition_kind"] = orbit::initialConditionKindName(ic.kind);
+  j["initial_condition_gpst"] = formatGpsTime(ic.t, 3);
+  if (o.reinit == "sps") j["reinit_fixes"] = reinit_fixes.description;
   j["start_gpst"] = formatGpsTime(start, 3);
   j["stop_gpst"] = formatGpsTime(stop, 3);
   j["states"] = run.states.size();
@@ -310,6 +343,11 @@ void runRdekfCommand(const RdekfOptions& o) {
     j["filter_error"] = errorJson(orbit::summarizeErrors(run.states, tf));
     if (o.smooth) j["smoother_error"] = errorJson(orbit::summarizeErrors(run.smoothed, tf));
     const orbit::ConvergenceTime c = orbit::convergenceTime(run.states, tf, o.convergence_m, o.convergence_hold_s);
+    StateItrf t_ic;
+    if (truth->at(ic.t, t_ic)) {
+      j["initial_error"] = {{"pos_m", (ic.x.segment<3>(orbit::kIdxPos) - t_ic.r_m).norm()},
+                            {"vel_mps", (ic.x.segment<3>(orbit::kIdxVel) - t_ic.v_mps).norm()}};
+    }
     j["convergence"] = {{"threshold_m", c.threshold_m},
                         {"hold_s", c.hold_s},
                         {"converged", c.converged},
@@ -357,6 +395,10 @@ void runRdekfCommand(const RdekfOptions& o) {
     std::printf("truth  %s\n", j["truth"].get<std::string>().c_str());
     row("filter", j["filter_error"]);
     if (o.smooth) row("smoother", j["smoother_error"]);
+    if (j.contains("initial_error")) {
+      std::printf("IC error %.3f m, %.4f m/s\n", j["initial_error"]["pos_m"].get<double>(),
+                  j["initial_error"]["vel_mps"].get<double>());
+    }
     const json& cv = j["convergence"];
     if (cv["converged"].get<bool>()) {
       std::printf("convergence: below %.1f m after %.0f s, staying below (for %.0f s) from %.0f s\n",
@@ -379,7 +421,7 @@ void setupRdekf(CLI::App& app) {
       "Example (GRACE-A, whole day, 10 s measurements, thesis TBJ2 model, error against the truth orbit):\n"
       "  ogns rdekf --obs ../shared/data/grace-a-2007-080/graa0800.07o.gz \\\n"
       "             --nav ../shared/data/grace-a-2007-080/brdc0800.07n.gz --model tbj2 --meas-interval 10 \\\n"
-      "             --truth ../shared/data/grace-a-2007-080/GRAA_07_080.sp3.gz --ic truth --out states.csv\n"
+      "             --truth ../shared/data/grace-a-2007-080/GRAA_07_080.sp3.gz --ic sps-tdcp --out states.csv\n"
       "Duty cycling: --meas-interval 810 (one epoch every 810 s, thesis Eq. 3.17) or --schedule windows.csv\n"
       "(lines 'gps_on,gps_off' in ISO 8601 UTC; first fix --ttff seconds after switch-on).");
   cmd->add_option("--obs", o->obs, "receiver observations: RINEX 2/3/4, .gz or Hatanaka (.d / .crx)")
@@ -397,8 +439,13 @@ void setupRdekf(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--ttff", o->ttff, "time to first fix after switch-on [s]")->capture_default_str();
   cmd->add_option("--ic", o->ic,
-                  "initial condition: truth (from --truth, perturbed by --ic-error), sps, sps-sgp4, sps-tdcp, sgp4")
+                  "initial condition: sps-tdcp (SPS position + carrier-phase velocity), sps (two SPS fixes), sps-sgp4\n"
+                  "(SPS position + SGP4 velocity, needs --tle), sgp4 (--tle), truth (from --truth, perturbed by --ic-error)")
       ->check(CLI::IsMember({"truth", "sps", "sps-sgp4", "sps-tdcp", "sgp4"}))
+      ->capture_default_str();
+  cmd->add_option("--reinit", o->reinit,
+                  "after a divergence restart from the SPS fix of the epoch (sps) or only reset the covariance (none)")
+      ->check(CLI::IsMember({"sps", "none"}))
       ->capture_default_str();
   cmd->add_option("--ic-error", o->ic_error, "truth IC offsets: 3D position [m] and velocity [m/s]")
       ->expected(2)

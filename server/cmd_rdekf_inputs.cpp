@@ -72,21 +72,16 @@ Observations loadObservations(const std::string& path, const EphemerisSource& ep
   orbit::MeasurementBuildOptions mo;
   mo.observable = observable;
   orbit::MeasurementBuilder builder(out.header, ephemeris, mo);
-  const ObsTypeList* types = out.header.typesFor(GnssSystem::kGps);
-  const int l1 = types ? types->find(Signal::kL1Ca, 'L') : -1;
+  const SpsMeasurementExtractor extractor(out.header);
+  out.sps_availability = extractor.availability();
   ObservationEpoch ep;
   orbit::MeasurementEpoch me;
   std::int64_t n = 0;
   while (reader.next(ep)) {
     if (!builder.build(ep, me)) continue;
     out.epochs.push_back(me);
-    std::vector<std::pair<SatelliteId, double>> ph;
-    if (l1 >= 0) {
-      for (std::size_t i = 0; i < ep.size(); ++i) {
-        if (ep.satellites[i].system == GnssSystem::kGps) ph.emplace_back(ep.satellites[i], ep.at(i, l1).value);
-      }
-    }
-    out.l1_phase.push_back(std::move(ph));
+    out.sps_epochs.emplace_back();
+    extractor.extract(ep, out.sps_epochs.back());
     if (progress && (++n % 500) == 0) progress(-1.0);
   }
   out.stats = builder.stats();

@@ -16,6 +16,7 @@
 #include "core/frames/state.h"
 #include "core/gnss/ephemeris_source.h"
 #include "core/gnss/observation.h"
+#include "core/gnss/sps_measurement.h"
 #include "core/orbit/rdekf_evaluation.h"
 #include "core/orbit/filter_carrier_smoothing.h"
 #include "core/orbit/initial_conditions.h"
@@ -37,9 +38,10 @@ struct Observations {
   std::string path;
   ObservationHeader header;
   std::vector<orbit::MeasurementEpoch> epochs;  // in file order (time order is checked by the run)
-  // Raw L1 carrier phase [cycles] per epoch and satellite, for carrier-phase
-  // velocities (NaN where blank); parallel to `epochs`.
-  std::vector<std::vector<std::pair<SatelliteId, double>>> l1_phase;
+  // The same receiver epochs as SPS sees them (core/gnss/sps_measurement.h),
+  // parallel to `epochs`: for the SPS initial conditions and re-initialisation.
+  std::vector<SpsEpoch> sps_epochs;
+  SpsAvailability sps_availability;
   orbit::MeasurementBuildStats stats;
   std::string observable;
 };

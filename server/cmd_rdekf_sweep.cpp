@@ -26,6 +26,7 @@
 #include "core/orbit/measurement_schedule.h"
 #include "core/orbit/rdekf_evaluation.h"
 #include "core/orbit/rdekf_run.h"
+#include "core/orbit/rdekf_sps.h"
 #include "server/cmd_rdekf_inputs.h"
 #include "server/command_registry.h"
 
@@ -86,6 +87,7 @@ struct SweepOptions {
   std::vector<double> intervals;
   std::string truth, truth_sat;
   std::vector<double> ic_error{10.0, 0.1};
+  std::string ic = "sps-tdcp";
   double span_h = 0.0;  // 0 = the whole file
   std::string start;
   double ttff = 180.0;
@@ -143,16 +145,32 @@ void runSweep(const SweepOptions& o) {
   const Instant start = o.start.empty() ? obs.epochs.front().t : Instant::parseIso8601(o.start);
   const Instant stop = o.span_h > 0.0 ? start + Duration::hours(o.span_h) : obs.epochs.back().t;
   std::vector<orbit::MeasurementEpoch> epochs;
-  for (const auto& e : obs.epochs) {
-    if (!(e.t < start) && !(stop < e.t)) epochs.push_back(e);
+  std::vector<SpsEpoch> sps_epochs;  // parallel to epochs
+  for (std::size_t k = 0; k < obs.epochs.size(); ++k) {
+    const orbit::MeasurementEpoch& e = obs.epochs[k];
+    if (!(e.t < start) && !(stop < e.t)) {
+      epochs.push_back(e);
+      sps_epochs.push_back(obs.sps_epochs[k]);
+    }
   }
   if (epochs.empty()) {
     throw Error(ErrorCode::kUnprocessable, "no observation epoch between the start and the end of the span",
                 ErrorContext{o.obs, 0, 0, "start/span", "epochs inside", start.toIso8601(0)});
   }
   const orbit::ArcFrame frame(start, EarthOrientation{});
-  const orbit::InitialCondition ic = rdekf::truthInitialCondition(
-      truth, epochs.front().t, o.ic_error.size() > 0 ? o.ic_error[0] : 0.0, o.ic_error.size() > 1 ? o.ic_error[1] : 0.0);
+  // One initial condition for every run (every schedule starts with the
+  // first epoch): SPS position + carrier-phase velocity of the first epochs,
+  // or the truth with a stated perturbation.
+  orbit::InitialCondition ic;
+  if (o.ic == "truth") {
+    ic = rdekf::truthInitialCondition(truth, epochs.front().t, o.ic_error.size() > 0 ? o.ic_error[0] : 0.0,
+                                      o.ic_error.size() > 1 ? o.ic_error[1] : 0.0);
+  } else {
+    orbit::SpsFixOptions so;
+    so.antenna_up_m = configs.front().antenna_up_m;
+    ic = orbit::spsInitialCondition(sps_epochs, 0, obs.sps_availability, *eph, so,
+                                    orbit::InitialConditionKind::kSpsCarrierPhase);
+  }
   const orbit::TruthFunction tf = truth.function();
   const std::optional<orbit::CarrierSmoothingConfig> smoothing = rdekf::carrierSmoothing(o.filter);
 
@@ -339,6 +357,10 @@ void setupSweep(CLI::App& app) {
   cmd->add_option("--models", o->models, "force models, comma-separated (see --model)")->delimiter(',')->capture_default_str();
   cmd->add_option("--intervals", o->intervals, "measurement intervals [s], comma-separated (default: the thesis's 24)")
       ->delimiter(',');
+  cmd->add_option("--ic", o->ic, "initial condition of every run: sps-tdcp (SPS position + carrier-phase velocity) or "
+                               "truth (perturbed by --ic-error)")
+      ->check(CLI::IsMember({"sps-tdcp", "truth"}))
+      ->capture_default_str();
   cmd->add_option("--ic-error", o->ic_error, "truth IC offsets: 3D position [m] and velocity [m/s]")
       ->expected(2)
       ->capture_default_str();
