@@ -13,6 +13,7 @@
 #include <random>
 
 #include "core/gnss/broadcast_ephemeris_store.h"
+#include "core/orbit/rdekf_job.h"
 #include "core/orbit/rdekf_measurements.h"
 #include "core/orbit/rdekf_run.h"
 #include "ingest/rinex_nav.h"
@@ -137,6 +138,24 @@ void BM_RdekfDayTbj2WithSmoother(benchmark::State& state) {
   runDay(state, RdekfConfig::forModel(ForceModelConfig::twoBodyJ2(), 1.5), false, true, 0.0);
 }
 BENCHMARK(BM_RdekfDayTbj2WithSmoother)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// The whole job of the API entry point (core/orbit/rdekf_job.h) from the
+// receiver epochs: Algorithm 3.1 for every epoch, SPS over the day (IC from
+// SPS + carrier-phase velocity, re-initialisation fixes), the TBJ2 filter.
+void BM_RdekfJobDayTbj2C1(benchmark::State& state) {
+  const Day& d = day();
+  if (!d.ok) {
+    state.SkipWithError("shared data absent");
+    return;
+  }
+  RdekfJobConfig c;
+  c.filter = RdekfConfig::forModel(ForceModelConfig::twoBodyJ2(), 1.5);
+  for (auto _ : state) {
+    const RdekfJobResult r = runRdekfJob(d.header, d.raw, *d.store, c);
+    benchmark::DoNotOptimize(r.run.states.back().s.r_m.x());
+  }
+}
+BENCHMARK(BM_RdekfJobDayTbj2C1)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 // Algorithm 3.1 and observable selection for the 8,640 epochs of the day.
 void BM_MeasurementBuildDayC1(benchmark::State& state) {

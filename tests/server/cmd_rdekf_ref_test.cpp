@@ -18,10 +18,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <memory>
 
 #include "core/orbit/rdekf_evaluation.h"
+#include "core/orbit/rdekf_job.h"
 #include "core/orbit/rdekf_run.h"
+#include "ingest/rinex_obs_reader.h"
 #include "server/cmd_rdekf_inputs.h"
 #include "tests/support/test_data.h"
 
@@ -209,6 +214,96 @@ TEST(RdekfGraceBRef, SameConfigurationWithoutTuning) {
   EXPECT_LE(es.pos_rmse_m, 1.5);
   std::printf("GRACE-B: TBJ2 10 s %.3f m / %.5f m/s; best 810 s %.3f m; smoother %.3f m\n", tbj2.pos_rmse_m,
               tbj2.vel_rmse_mps, e810.pos_rmse_m, es.pos_rmse_m);
+}
+
+// --- SPS initial condition (issue 4: "with SPS position + carrier-phase
+// velocity as IC, error below 10 m within 60 s"), through the file-free
+// entry point of the API layer (core/orbit/rdekf_job.h). Reference: the
+// truth orbits above. The error is measured at every 1 s state from the
+// IC's epoch on; "below 10 m within 60 s" = the error drops below 10 m no
+// later than 60 s after the IC and stays below it for the rest of the hour.
+
+struct JobDay {
+  ObservationHeader header;
+  std::vector<ObservationEpoch> epochs;
+};
+
+JobDay readEpochs(const std::string& path) {
+  JobDay d;
+  ingest::RinexObsReader reader = ingest::RinexObsReader::open(path);
+  d.header = reader.header();
+  ObservationEpoch ep;
+  while (reader.next(ep)) d.epochs.push_back(ep);
+  return d;
+}
+
+orbit::RdekfJobConfig oursJobConfig(const std::string& model) {
+  rdekf::FilterFlags f;
+  f.model = model;
+  f.observable = "if-p1p2";
+  f.antenna_up = 0.45;
+  f.smoothing_window = 300.0;
+  orbit::RdekfJobConfig c;
+  c.filter = rdekf::buildConfig(f);
+  c.observable = orbit::PseudorangeObservable::kIonoFreeP1P2;
+  c.carrier_smoothing = rdekf::carrierSmoothing(f);
+  c.initial = orbit::InitialConditionKind::kSpsCarrierPhase;
+  return c;
+}
+
+void expectSpsConvergence(const char* name, const orbit::RdekfJobResult& r, const rdekf::Truth& truth,
+                          const Instant& first_epoch) {
+  ASSERT_FALSE(r.run.states.empty());
+  EXPECT_EQ(r.run.initial.kind, orbit::InitialConditionKind::kSpsCarrierPhase);
+  StateItrf t_ic;
+  ASSERT_TRUE(truth.at(r.run.initial.t, t_ic));
+  const double ic_pos = (r.run.initial.x.segment<3>(orbit::kIdxPos) - t_ic.r_m).norm();
+  const double ic_vel = (r.run.initial.x.segment<3>(orbit::kIdxVel) - t_ic.v_mps).norm();
+  // The states start at the IC, within 20 s of the first epoch (the second
+  // epoch gives the first carrier-phase velocity).
+  EXPECT_LE(std::abs((r.run.initial.t - r.run.states.front().t).toSeconds()), 1e-6);
+  EXPECT_LE((r.run.initial.t - first_epoch).toSeconds(), 20.0);
+  const double span_s = (r.run.states.back().t - r.run.states.front().t).toSeconds();
+  const orbit::ConvergenceTime c = orbit::convergenceTime(r.run.states, truth.function(), 10.0, span_s - 60.0);
+  EXPECT_TRUE(c.converged);
+  EXPECT_GE(c.stays_below_s, 0.0);
+  EXPECT_LE(c.stays_below_s, 60.0) << "seconds after the IC until the error stays below 10 m";
+  double worst_after_60 = 0.0;
+  for (const orbit::RdekfOutputState& s : r.run.states) {
+    StateItrf t;
+    if ((s.t - r.run.initial.t).toSeconds() >= 60.0 && truth.at(s.t, t)) {
+      worst_after_60 = std::max(worst_after_60, (s.s.r_m - t.r_m).norm());
+    }
+  }
+  EXPECT_LT(worst_after_60, 10.0);
+  const orbit::ErrorSummary e = orbit::summarizeErrors(r.run.states, truth.function());
+  std::printf("%s SPS+TDCP IC: IC error %.3f m / %.4f m/s; below 10 m from %.0f s; max after 60 s %.3f m; "
+              "1 h RMSE %.3f m / %.5f m/s; %s\n",
+              name, ic_pos, ic_vel, c.stays_below_s, worst_after_60, e.pos_rmse_m, e.vel_rmse_mps,
+              r.sps.description.c_str());
+}
+
+TEST(RdekfGraceARef, SpsCarrierPhaseInitialConditionBelow10mWithin60s) {
+  REQUIRE_GRACE_A();
+  const std::string dir = test::sharedData("grace-a-2007-080/");
+  const JobDay day = readEpochs(dir + "graa0800.07o.gz");
+  orbit::RdekfJobConfig c = oursJobConfig("tbj2");
+  c.stop = day.epochs.front().t + Duration::hours(1.0);
+  const orbit::RdekfJobResult r = orbit::runRdekfJob(day.header, day.epochs, *graceA().eph, c);
+  EXPECT_EQ(r.run.counters.divergences, 0);
+  expectSpsConvergence("GRACE-A", r, graceA().truth, day.epochs.front().t);
+}
+
+TEST(RdekfGraceBRef, SpsCarrierPhaseInitialConditionBelow10mWithin60s) {
+  // The same on GRACE-B with the SP3 ephemeris, no tuning.
+  REQUIRE_GRACE_B();
+  const std::string dir = test::sharedData("grace-b-2010-208/");
+  const JobDay day = readEpochs(dir + "GRCB2080.10D");
+  orbit::RdekfJobConfig c = oursJobConfig("tbj2");
+  c.stop = day.epochs.front().t + Duration::hours(1.0);
+  const orbit::RdekfJobResult r = orbit::runRdekfJob(day.header, day.epochs, *graceB().eph, c);
+  EXPECT_EQ(r.run.counters.divergences, 0);
+  expectSpsConvergence("GRACE-B", r, graceB().truth, day.epochs.front().t);
 }
 
 }  // namespace
