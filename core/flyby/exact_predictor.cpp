@@ -142,7 +142,18 @@ std::vector<Pass> findPassesExact(const ItrfEphemeris& eph, std::span<const Targ
   std::vector<StateItrf> sc(n_coarse);
   eph.statesAt(tc.data(), n_coarse, sc.data());
   std::vector<Eigen::Vector3d> uc(n_coarse);
-  for (std::size_t i = 0; i < n_coarse; ++i) uc[i] = sc[i].r_m.normalized();
+  for (std::size_t i = 0; i < n_coarse; ++i) {
+    const double r = sc[i].r_m.norm();
+    if (!(r >= r_min && r <= r_max)) {
+      // The screening is sound only inside the declared envelope.
+      throw Error(ErrorCode::kNumerical,
+                  "the ephemeris leaves its own radius bounds: the flyby search would not be sound",
+                  {.field = "radius",
+                   .expected = std::to_string(r_min / 1e3) + " .. " + std::to_string(r_max / 1e3) + " km",
+                   .got = std::to_string(r / 1e3) + " km at " + tc[i].toIso8601()});
+    }
+    uc[i] = sc[i].r_m / r;
+  }
   // Per target: flagged intervals [a, b] in seconds from start.
   std::vector<std::vector<std::pair<double, double>>> windows(targets.size());
   for (std::size_t k = 0; k < geo.size(); ++k) {

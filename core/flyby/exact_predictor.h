@@ -34,6 +34,8 @@
 //     <= (escape speed at r_min + omega_E r_max) / (r_min - R_site) no
 //     maximum between samples can reach the mask from there. Two bumps with
 //     no crossing between them are one pass.
+// Every coarse state is checked against [minRadius(), maxRadius()]; a state
+// outside them throws Error(kNumerical): the screening's guarantee rests on them.
 // Passes cut by the search window are returned with starts_at_window /
 // ends_at_window set. The optional Sun condition of a target clips each
 // pass to the part with the Sun above the given elevation (root finding on

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "core/error.h"
@@ -18,6 +19,8 @@ namespace {
 
 constexpr double kEnvelopeM = 50e3;  // radius envelope margin [m] (see the header)
 constexpr double kEccMargin = 0.01;
+constexpr double kMaxSemiMajorAxisDeviation =
+    0.5;  // osculating vs mean semi-major axis beyond which SGP4 output is garbage
 
 // d GMST82 / d UT1 [rad/s] at UT1 Julian date (jd1 + jd2): the derivative of
 // GMST = 24110.54841 + 8640184.812866 T + 0.093104 T^2 - 6.2e-6 T^3 [s] + UT1
@@ -84,12 +87,23 @@ Sgp4Ephemeris::Sgp4Ephemeris(const sgp4::MeanElements& elements, const Instant& 
   const double a_mean = std::pow(sgp4_.gravity().xke / sgp4_.coefficients()[sgp4::Field::no_unkozai], 2.0 / 3.0) *
                         sgp4_.gravity().radius_km * 1e3;
   double a_lo = a_mean, a_hi = a_mean, e_max = elements.eccentricity;
-  for (const Instant& t : {start, stop}) {
+  for (const Instant& t : {start, start + (stop - start) * 0.5, stop}) {
     const sgp4::Sgp4Result res = sgp4_.propagate(t);
-    if (res.error != 0)
-      continue;  // decays inside the span: the mean orbit bounds it from above; below is checked at use
+    // An error code inside the span (decay) is raised at use.
+    if (res.error != 0) continue;
     double a = 0.0, e = 0.0;
     osculating(res.state, mu, a, e);
+    if (!(std::abs(a - a_mean) < kMaxSemiMajorAxisDeviation * a_mean)) {
+      // SGP4 raises no error code for some stale high-drag element sets and
+      // returns states thousands of Earth radii out; nothing can be predicted
+      // from them.
+      char buf[240];
+      std::snprintf(buf, sizeof buf,
+                    "SGP4 output of satellite %lld is not a physical orbit at %s (osculating semi-major axis %.0f km, "
+                    "mean %.0f km): element set too old for this span?",
+                    static_cast<long long>(elements.catalog_number), formatGpsTime(t).c_str(), a / 1e3, a_mean / 1e3);
+      throw Error(ErrorCode::kNumerical, buf, {.field = "elements", .got = t.toIso8601()});
+    }
     if (a > 0.0) {
       a_lo = std::min(a_lo, a);
       a_hi = std::max(a_hi, a);

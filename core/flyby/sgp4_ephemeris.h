@@ -27,6 +27,11 @@
 //
 // SGP4 errors (decayed, eccentricity out of range) at an instant throw
 // Error(kNumerical) naming the satellite, the instant and Vallado's code.
+// The constructor also refuses (kNumerical) an element set whose SGP4 output
+// at the start, middle or end of the span has an osculating semi-major axis
+// more than 50 % away from the mean one: SGP4 raises no code for some stale
+// high-drag sets and returns states at millions of km (one satellite of the
+// 2020-12-01 catalog, 35468, 26 days after its epoch).
 
 #include <string>
 #include <vector>
