@@ -105,7 +105,7 @@ FlybyPrediction predictFlybys(storage::Database& db, const FlybyRequest& r) {
   Instant t0 = r.start, t1 = r.stop;
   if (use_run) {
     const storage::OdRunRecord run = orbitRun(db, r);
-    auto s = runEphemeris(db, run, r.start, r.stop);
+    auto s = runEphemeris(db, run, r.source == "thesis" ? r.start - Duration::hours(3.2) : r.start, r.stop);
     t0 = std::max(r.start, s->begin());
     t1 = std::min(r.stop, s->end());
     if (!(t0 < t1)) {
@@ -133,7 +133,10 @@ FlybyPrediction predictFlybys(storage::Database& db, const FlybyRequest& r) {
                       r.start.toIso8601(0) + ": upload a TLE/OMM (POST /v1/files) or use source=od",
                   {.field = "start", .got = r.start.toIso8601(0)});
     }
-    auto s = std::make_unique<Sgp4Ephemeris>(p.elements->elements, r.start, r.stop);
+    // The thesis predictor learns the orbit period from latitude crossings
+    // and predicts the next orbit's flybys: it starts two orbits early.
+    const Instant from = r.source == "thesis" ? r.start - Duration::hours(3.2) : r.start;
+    auto s = std::make_unique<Sgp4Ephemeris>(p.elements->elements, from, r.stop);
     p.ephemeris_source = s->describe();
     p.ephemeris_epoch = p.elements->elements.epoch();
     period_s = s->periodSeconds();
@@ -145,8 +148,14 @@ FlybyPrediction predictFlybys(storage::Database& db, const FlybyRequest& r) {
     p.predictor = "thesis";
     ThesisPredictorConfig cfg;
     if (period_s > 0) cfg.initial_period_s = period_s;
-    auto pred = runThesisPredictor(*eph, p.targets, t0, t1, 1.0, cfg);
-    std::erase_if(pred, [&](const ThesisPrediction& x) { return !(x.pass.rise < t1) || x.pass.set < x.pass.rise; });
+    // Stepped from two orbits before the window (as far as the ephemeris
+    // goes) so that the window's flybys are predicted; those overlapping
+    // [t0, t1] are kept.
+    const Instant from = std::max(eph->begin(), t0 - Duration::hours(3.2));
+    auto pred = runThesisPredictor(*eph, p.targets, from, t1, 1.0, cfg);
+    std::erase_if(pred, [&](const ThesisPrediction& x) {
+      return !(x.pass.rise < t1) || x.pass.set < t0 || x.pass.set < x.pass.rise;
+    });
     p.passes = passesOf(pred);
   } else {
     p.predictor = "exact";

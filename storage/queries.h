@@ -110,6 +110,7 @@ inline std::vector<IndexedQuery> indexedQueries() {
       {"truth of a satellite in a window", kTruthOfSatelliteInWindow, "truth_states_by_satellite_time"},
       {"latest element set before t", kLatestElementSetBefore, "element_sets_by_object_epoch"},
       {"element set history in a window", kElementSetHistory, "element_sets_by_object_epoch"},
+      {"element sets of an object, paged", kElementSetsOfObject, "element_sets_by_object_epoch", false},  // one object's sets, sorted
       {"states of a run in a window", kStatesOfRunInWindow, "od_states_by_run_time"},
       {"flybys of a target in a window", kFlybysOfTargetInWindow, "flybys_by_target_rise"},
       {"inputs of a run", kInputsOfRun, "PRIMARY KEY"},
