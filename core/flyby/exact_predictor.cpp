@@ -142,9 +142,13 @@ std::vector<Pass> findPassesExact(const ItrfEphemeris& eph, std::span<const Targ
   std::vector<StateItrf> sc(n_coarse);
   eph.statesAt(tc.data(), n_coarse, sc.data());
   std::vector<Eigen::Vector3d> uc(n_coarse);
+  // Rounding slack on the envelope (1e-9 relative, ~7 mm at LEO): an
+  // ephemeris that declares its exact radius (a circular orbit) must not be
+  // refused for the last bit of |r|; the screening margins are metres.
+  const double r_slack = 1e-9 * r_max;
   for (std::size_t i = 0; i < n_coarse; ++i) {
     const double r = sc[i].r_m.norm();
-    if (!(r >= r_min && r <= r_max)) {
+    if (!(r >= r_min - r_slack && r <= r_max + r_slack)) {
       // The screening is sound only inside the declared envelope.
       throw Error(ErrorCode::kNumerical,
                   "the ephemeris leaves its own radius bounds: the flyby search would not be sound",
