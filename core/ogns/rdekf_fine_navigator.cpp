@@ -1,0 +1,153 @@
+#include "core/ogns/rdekf_fine_navigator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "core/error.h"
+#include "core/orbit/measurement_schedule.h"
+#include "core/orbit/rdekf_run.h"
+
+namespace ogns {
+
+namespace {
+
+template <class E, class F>
+void checkSorted(const std::vector<E>& v, F time, const char* what) {
+  for (std::size_t i = 1; i < v.size(); ++i) {
+    if (time(v[i]) < time(v[i - 1])) {
+      throw Error(ErrorCode::kInvalidArgument, std::string("fine navigator: ") + what + " not in time order",
+                  {.line = static_cast<std::int64_t>(i + 1),
+                   .field = what,
+                   .expected = ">= " + time(v[i - 1]).toIso8601(3),
+                   .got = time(v[i]).toIso8601(3)});
+    }
+  }
+}
+
+bool validated(SpsQuality q) { return q == SpsQuality::kValidated || q == SpsQuality::kValidatedAfterExclusion; }
+
+// The SPS fix as the RDEKF's kinematic fix at the epoch's time tag: the
+// solution is at GPS time t_gps = t_tag - b/c; the filter's time axis is the
+// time tag (its geometry models the clock offset, RdekfConfig).
+orbit::KinematicFix toFix(const SpsSolution& s) {
+  orbit::KinematicFix f;
+  f.t = s.t_tag;
+  const double dt = (s.t_tag - s.t_gps).toSeconds();
+  f.r_itrf_m = s.r_itrf_m + (s.has_velocity ? Eigen::Vector3d(s.v_itrf_mps * dt) : Eigen::Vector3d::Zero());
+  f.clock_bias_m = s.clock_bias_m;
+  if (s.has_velocity) {
+    f.v_itrf_mps = s.v_itrf_mps;
+    f.clock_drift_mps = s.clock_drift_mps;
+  }
+  f.satellites = s.used;
+  f.pdop = s.dops.pdop;
+  return f;
+}
+
+}  // namespace
+
+RdekfFineNavigator::RdekfFineNavigator(const EphemerisSource& gps, const std::vector<SpsEpoch>& sps_epochs,
+                                       const SpsAvailability& availability,
+                                       const std::vector<orbit::MeasurementEpoch>& epochs,
+                                       RdekfFineNavigatorConfig config)
+    : gps_(gps), sps_epochs_(sps_epochs), availability_(availability), epochs_(epochs), config_(std::move(config)) {
+  if (!(config_.measurement_interval_s > 0.0)) {
+    throw Error(ErrorCode::kInvalidArgument, "fine navigator: the measurement interval must be > 0 s",
+                {.field = "measurement_interval_s", .expected = "> 0", .got = std::to_string(config_.measurement_interval_s)});
+  }
+  checkSorted(sps_epochs_, [](const SpsEpoch& e) { return e.t_tag; }, "SPS epochs");
+  checkSorted(epochs_, [](const orbit::MeasurementEpoch& e) { return e.t; }, "measurement epochs");
+}
+
+std::string RdekfFineNavigator::describe() const {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "RDEKF (%s), one measurement every %.0f s%s, initialised at the first SPS fix",
+                config_.filter.describe().c_str(), config_.measurement_interval_s,
+                config_.smoothing ? ", carrier-smoothed" : "");
+  return buf;
+}
+
+FineArc RdekfFineNavigator::run(const Instant& gps_on, const Instant& first_fix, const Instant& gps_off,
+                                double step_s) {
+  FineArc arc;
+  WindowRecord rec;
+  rec.gps_on = gps_on;
+  rec.first_fix = first_fix;
+  rec.gps_off = gps_off;
+
+  // --- 1. initial condition from a fresh SPS solver (nothing before first_fix) ---
+  auto lo = std::lower_bound(sps_epochs_.begin(), sps_epochs_.end(), first_fix,
+                             [](const SpsEpoch& e, const Instant& t) { return e.t_tag < t; });
+  SpsSolver solver(gps_, config_.sps, availability_);
+  SpsSolution sol;
+  std::optional<orbit::KinematicFix> first_valid;
+  std::optional<orbit::InitialCondition> ic;
+  int with_fix = 0;
+  for (auto it = lo; it != sps_epochs_.end() && it->t_tag < gps_off; ++it) {
+    ++rec.sps_epochs;
+    if (!solver.solve(*it, sol) || !validated(sol.quality)) continue;
+    const orbit::KinematicFix fix = toFix(sol);
+    ++with_fix;
+    if (fix.v_itrf_mps) {
+      ic = orbit::initialFromSpsAndCarrierPhase(fix, config_.sigmas);
+      break;
+    }
+    if (with_fix >= config_.max_ic_epochs && first_valid) {
+      ic = orbit::initialFromSps(*first_valid, fix, config_.sigmas);
+      break;
+    }
+    if (!first_valid) first_valid = fix;
+  }
+  if (!ic) {
+    rec.initial_condition = "no validated SPS fix in the window";
+    arc.note = rec.initial_condition;
+    records_.push_back(rec);
+    return arc;
+  }
+  rec.initial_condition = ic->description;
+  rec.ic_delay_s = (ic->t - first_fix).toSeconds();
+
+  // --- 2. the RDEKF from the initial condition to GPS_OFF ---------------------------
+  // The window's epochs, one per measurement slot of the output grid.
+  std::vector<orbit::MeasurementEpoch> win;
+  long long last_slot = 0;
+  bool have_slot = false;
+  auto e0 = std::lower_bound(epochs_.begin(), epochs_.end(), first_fix,
+                             [](const orbit::MeasurementEpoch& e, const Instant& t) { return e.t < t; });
+  for (auto it = e0; it != epochs_.end() && !(gps_off < it->t); ++it) {
+    const auto slot = static_cast<long long>(
+        std::floor((it->t - config_.grid_start).toSeconds() / config_.measurement_interval_s + 1e-9));
+    if (have_slot && slot == last_slot) continue;
+    // The initial condition's epoch must stay in the list (the run skips it).
+    win.push_back(*it);
+    last_slot = slot;
+    have_slot = true;
+  }
+  const double ttff_s = (first_fix - gps_on).toSeconds();
+  const orbit::MeasurementSchedule schedule =
+      orbit::MeasurementSchedule::windows({{first_fix - Duration::seconds(ttff_s), gps_off}}, ttff_s);
+  const orbit::ArcFrame frame(ic->t, config_.eop);
+  orbit::RdekfRunOptions o;
+  o.start = config_.grid_start;
+  o.stop = gps_off;
+  o.output_step_s = step_s;
+  o.carrier_smoothing = config_.smoothing;
+  const orbit::RdekfRunResult r = orbit::runRdekf(config_.filter, frame, win, schedule, *ic, o);
+  rec.counters = r.counters;
+  arc.ok = !r.states.empty();
+  arc.initialised = ic->t;
+  arc.states.reserve(r.states.size());
+  for (const orbit::RdekfOutputState& s : r.states) arc.states.push_back({s.t, s.s, true});
+  arc.measurements_used = static_cast<int>(r.counters.epochs_updated);
+  char buf[240];
+  std::snprintf(buf, sizeof buf, "IC %.0f s after the first fix (%s); %lld updates, %lld rejected, %lld re-inits",
+                rec.ic_delay_s, orbit::initialConditionKindName(ic->kind),
+                static_cast<long long>(r.counters.epochs_updated), static_cast<long long>(r.counters.epochs_rejected),
+                static_cast<long long>(r.counters.reinitialisations));
+  arc.note = buf;
+  records_.push_back(rec);
+  return arc;
+}
+
+}  // namespace ogns

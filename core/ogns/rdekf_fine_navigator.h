@@ -1,0 +1,85 @@
+#pragma once
+// The fine navigator of the OGNS switching run (thesis Sec. 4.2, Figure 9):
+// for each receiver window, the RDEKF (core/orbit/rdekf_run.h) started at
+// the first fix from SPS (core/gnss/sps.h) and run at the filter step (1 s)
+// with one GPS measurement epoch every `measurement_interval_s` (the thesis:
+// 10 s) until the receiver is switched off.
+//
+// Per window, causally and with nothing from outside the window:
+//   1. a fresh SPS solver is fed the receiver epochs from the first fix
+//      (GPS_ON + TTFF) on; the first epoch whose fix is validated (RAIM
+//      passed, with or without exclusions) and carries a carrier-phase (or
+//      Doppler) velocity gives the initial condition "SPS position + best
+//      velocity" (orbit::initialFromSpsAndCarrierPhase). When no fix in the
+//      first `max_ic_epochs` has a velocity, two validated fixes are
+//      differenced (orbit::initialFromSps, thesis Algorithm 3.2's last lines).
+//      The SPS position (at GPS time t_tag - b/c) is moved to the epoch's
+//      time tag with its velocity, the time axis of the filter.
+//   2. the RDEKF runs from that epoch to GPS_OFF on the receiver window
+//      (MeasurementSchedule::windows: carrier smoothing, when configured,
+//      restarts in every window), with the epochs decimated to one per
+//      `measurement_interval_s` slot of the output grid.
+// Output states at grid_start + k * step (the OgnsConfig's start).
+// Pure: the caller reads the observation files (into parallel SpsEpoch and
+// MeasurementEpoch lists) and the GPS ephemerides.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/gnss/ephemeris_source.h"
+#include "core/gnss/sps.h"
+#include "core/gnss/sps_measurement.h"
+#include "core/ogns/ogns_simulation.h"
+#include "core/orbit/arc_frame.h"
+#include "core/orbit/filter_carrier_smoothing.h"
+#include "core/orbit/initial_conditions.h"
+#include "core/orbit/rdekf.h"
+#include "core/orbit/rdekf_config.h"
+
+namespace ogns {
+
+struct RdekfFineNavigatorConfig {
+  orbit::RdekfConfig filter;                   // force model, noise, observable sigma, antenna offset
+  std::optional<orbit::CarrierSmoothingConfig> smoothing;  // RDEKF pseudorange smoothing in the window
+  SpsOptions sps;                              // the first-fix solver (best mode by default)
+  orbit::InitialConditionSigmas sigmas;        // of the initial condition
+  double measurement_interval_s = 10.0;        // one measurement epoch per slot [s] (thesis: 10 s)
+  int max_ic_epochs = 12;                      // epochs to wait for a fix with velocity before differencing
+  Instant grid_start;                          // output grid origin (OgnsConfig::start)
+  EarthOrientation eop;                        // of the filter's arc frames
+};
+
+class RdekfFineNavigator final : public FineNavigator {
+ public:
+  // `sps_epochs` and `epochs` are the same receiver file (SpsEpoch::t_tag ==
+  // MeasurementEpoch::t), both time-sorted; they and `gps` must outlive the
+  // navigator. Throws Error(kInvalidArgument) for unsorted epochs or a
+  // non-positive measurement interval.
+  RdekfFineNavigator(const EphemerisSource& gps, const std::vector<SpsEpoch>& sps_epochs,
+                     const SpsAvailability& availability, const std::vector<orbit::MeasurementEpoch>& epochs,
+                     RdekfFineNavigatorConfig config);
+
+  FineArc run(const Instant& gps_on, const Instant& first_fix, const Instant& gps_off, double step_s) override;
+  std::string describe() const override;
+
+  // Per-window diagnostics of the last runs (one per run() call).
+  struct WindowRecord {
+    Instant gps_on, first_fix, gps_off;
+    std::string initial_condition;  // orbit::InitialCondition::description, or why none
+    double ic_delay_s = 0.0;        // initial condition time - first_fix [s]
+    int sps_epochs = 0;             // epochs given to SPS before the initial condition
+    orbit::RdekfCounters counters;
+  };
+  const std::vector<WindowRecord>& windows() const { return records_; }
+
+ private:
+  const EphemerisSource& gps_;
+  const std::vector<SpsEpoch>& sps_epochs_;
+  SpsAvailability availability_;
+  const std::vector<orbit::MeasurementEpoch>& epochs_;
+  RdekfFineNavigatorConfig config_;
+  std::vector<WindowRecord> records_;
+};
+
+}  // namespace ogns
