@@ -103,6 +103,11 @@ CheckReport checkDatabase(Database& db) {
        "run inputs that are not ingested files"},
       {5, "SELECT count(*) FROM schedules s WHERE NOT EXISTS (SELECT 1 FROM od_runs r WHERE r.id = s.run_id)",
        "schedules without their run"},
+      {5, "SELECT count(*) FROM od_runs r WHERE r.status = 'succeeded' AND r.method IN ('sps', 'rdekf') "
+          "AND NOT EXISTS (SELECT 1 FROM od_run_inputs i WHERE i.run_id = r.id AND i.role = 'observations')",
+       "succeeded SPS/RDEKF runs that list no observation file (provenance lost)"},
+      {5, "SELECT count(*) FROM flybys f JOIN od_runs r ON r.id = f.run_id WHERE r.method != 'flyby'",
+       "flybys stored under a run that is not a flyby prediction"},
       {6, "SELECT count(*) FROM element_sets e LEFT JOIN input_files f ON f.id = e.file_id "
           "WHERE f.id IS NULL OR f.status != 'ingested'",
        "element sets without an ingested file"},
