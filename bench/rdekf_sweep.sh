@@ -12,6 +12,8 @@
 # on GRACE-A 2007-03-21 over the whole day and over the first 3 h (the
 # thesis's span), and `ours` on GRACE-B 2010-07-27 over the whole day.
 # Models: TB, TBJ2 (thesis) and our best (JGM-3 20x20 + Sun/Moon).
+# Initial condition of every run: SPS position + carrier-phase velocity of
+# the first epochs (`--ic sps-tdcp`, the rdekf-sweep default).
 # About 6 minutes of CPU on one core; OGNS_SWEEP_THREADS=2 halves the wall time.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"

@@ -9,8 +9,9 @@
 // interpolated there (Lagrange order 9), initial transient included. The
 // bounds are the issue's acceptance figures (thesis for comparison: TBJ2
 // 10 s 22.38 m / 0.390 m/s, TBJ2 810 s 73.7 m, thesis Table 1).
-// Initial condition: truth + 10 m / 0.1 m/s (the SPS of issue 3 is not in
-// this branch yet), clock unknown.
+// Initial condition: SPS position + carrier-phase velocity (core/gnss/sps.h
+// best mode, RAIM-validated, TDCP; core/orbit/rdekf_sps.h) at the second
+// epoch of the day; the states (and errors) start there.
 // "Our" measurement set-up (same for both days, tuned on GRACE-A only): the
 // P1/P2 ionosphere-free pseudorange, carrier-smoothed over 300 s while the
 // receiver tracks, GPS antenna 0.45 m above the centre of mass (the shared
@@ -26,6 +27,7 @@
 #include "core/orbit/rdekf_evaluation.h"
 #include "core/orbit/rdekf_job.h"
 #include "core/orbit/rdekf_run.h"
+#include "core/orbit/rdekf_sps.h"
 #include "ingest/rinex_obs_reader.h"
 #include "server/cmd_rdekf_inputs.h"
 #include "tests/support/test_data.h"
@@ -63,7 +65,11 @@ RdekfRunResult runDay(const DayData& d, const RunSpec& s) {
   const rdekf::Observations& obs = s.thesis_observable ? d.c1 : d.iono_free;
   const Instant start = obs.epochs.front().t;
   const orbit::ArcFrame frame(start, EarthOrientation{});
-  const orbit::InitialCondition ic = rdekf::truthInitialCondition(d.truth, start, 10.0, 0.1);
+  // SPS position + carrier-phase velocity of the first epochs (as `ogns rdekf --ic sps-tdcp`).
+  orbit::SpsFixOptions so;
+  so.antenna_up_m = config.antenna_up_m;
+  const orbit::InitialCondition ic = orbit::spsInitialCondition(obs.sps_epochs, 0, obs.sps_availability, *d.eph, so,
+                                                                orbit::InitialConditionKind::kSpsCarrierPhase);
   orbit::RdekfRunOptions o;
   o.start = start;
   o.stop = obs.epochs.back().t;
@@ -119,14 +125,14 @@ ErrorSummary errors(const DayData& d, const std::vector<orbit::RdekfOutputState>
 TEST(RdekfGraceARef, Tbj2TenSecondMeasurementsWholeDay) {
   REQUIRE_GRACE_A();
   const RdekfRunResult r = runDay(graceA(), RunSpec{});
-  ASSERT_EQ(r.states.size(), 86391u);  // 00:00:00 .. 23:59:50 at 1 s
+  ASSERT_EQ(r.states.size(), 86381u);  // 00:00:10 (the IC) .. 23:59:50 at 1 s
   const ErrorSummary e = errors(graceA(), r.states);
-  EXPECT_EQ(e.samples, 86391);
+  EXPECT_EQ(e.samples, 86381);
   EXPECT_LE(e.pos_rmse_m, 2.5) << "3D position RMSE [m]";
   EXPECT_LE(e.vel_rmse_mps, 0.02) << "3D velocity RMSE [m/s]";
   EXPECT_EQ(r.counters.divergences, 0);
   // Every epoch processed, a few rejected or with satellites excluded, all counted.
-  EXPECT_EQ(r.counters.epochs_processed, 8639);
+  EXPECT_EQ(r.counters.epochs_processed, 8638);  // every epoch after the IC's (the second of the day)
   EXPECT_GT(r.counters.epochs_updated, 8600);
   std::printf("GRACE-A TBJ2 10 s (IF, smoothed): %.3f m / %.5f m/s (max %.2f m)\n", e.pos_rmse_m, e.vel_rmse_mps,
               e.pos_max_m);
