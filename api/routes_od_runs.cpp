@@ -19,6 +19,7 @@
 #include "api/od_run_service.h"
 #include "api/resolve_service.h"
 #include "api/service.h"
+#include "api/system_time.h"
 #include "core/error.h"
 #include "core/flyby/sgp4_ephemeris.h"
 #include "core/gnss/precise_orbit.h"
@@ -114,8 +115,7 @@ std::string statesOem(const std::vector<storage::OdState>& states, const storage
   }
   const auto now = req.received_at == std::chrono::system_clock::time_point{} ? std::chrono::system_clock::now()
                                                                                : req.received_at;
-  const double unix_s = std::chrono::duration<double>(now.time_since_epoch()).count();
-  const Instant created = Instant::fromUtc(1970, 1, 1) + Duration::seconds(unix_s);
+  const Instant created = instantFromSystemClock(now);
   std::string o;
   o += "CCSDS_OEM_VERS = 2.0\n";
   o += "COMMENT ogns od-run " + std::to_string(run.id) + " (" + run.method + "), " + run.software_version + "\n";

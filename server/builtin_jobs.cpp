@@ -4,14 +4,18 @@
 //
 //   od_run   an OD run (SPS, RDEKF, SGP4) queued by POST /v1/od-runs:
 //            api/od_run_service.h executeOdRunJob -> runOdRun
+//   reprocess  nightly batch reprocessing (ogns reprocess --enqueue,
+//            POST /v1/reprocessing/run): api/reprocess_service.h
 
 #include "api/job_runner.h"
 #include "api/od_run_service.h"
+#include "api/reprocess_service.h"
 
 namespace ogns::server {
 
 void registerBuiltinJobs(api::JobRegistry& registry) {
   registry.add("od_run", &api::executeOdRunJob);
+  registry.add("reprocess", &api::executeReprocessJob);
 }
 
 }  // namespace ogns::server

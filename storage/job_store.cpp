@@ -90,6 +90,23 @@ std::optional<JobRecord> JobStore::claimNext() {
   return read(q);
 }
 
+std::optional<JobRecord> JobStore::claim(std::int64_t id) {
+  Statement q = db_.prepare(std::string(
+      "UPDATE jobs SET status = 'running', attempts = attempts + 1, started_at = strftime('%Y-%m-%dT%H:%M:%fZ','now') "
+      "WHERE id = ? AND status = 'queued' RETURNING ") + kCols);
+  q.bind(1, id);
+  if (!q.step()) return std::nullopt;
+  return read(q);
+}
+
+std::vector<JobRecord> JobStore::latest(const std::string& kind, int limit) const {
+  Statement q = db_.prepare(std::string("SELECT ") + kCols + " FROM jobs WHERE kind = ? ORDER BY id DESC LIMIT ?");
+  q.bind(1, kind).bind(2, clampLimit(limit));
+  std::vector<JobRecord> out;
+  while (q.step()) out.push_back(read(q));
+  return out;
+}
+
 void JobStore::setProgress(std::int64_t id, double progress, const std::string& message) {
   db_.prepare("UPDATE jobs SET progress = max(0.0, min(1.0, ?)), message = ? WHERE id = ? AND status = 'running'")
       .bind(1, progress)

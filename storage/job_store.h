@@ -46,6 +46,11 @@ class JobStore {
   Page<JobRecord> list(const PageRequest& page, std::optional<JobStatus> status = std::nullopt) const;
   // Atomically takes the oldest queued job (status -> running, attempts + 1).
   std::optional<JobRecord> claimNext();
+  // Claims one queued job by id (a CLI running the job it queued itself);
+  // nullopt when it is no longer queued (a daemon's worker took it).
+  std::optional<JobRecord> claim(std::int64_t id);
+  // The newest `limit` jobs of one kind, newest first (GET /v1/reprocessing).
+  std::vector<JobRecord> latest(const std::string& kind, int limit) const;
   void setProgress(std::int64_t id, double progress, const std::string& message);
   void finish(std::int64_t id, JobStatus final_status, const std::string& message,
               const std::optional<std::string>& result_json);

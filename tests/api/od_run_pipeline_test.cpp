@@ -16,6 +16,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -24,12 +26,14 @@
 
 #include "api/job_runner.h"
 #include "api/od_run_service.h"
+#include "api/reprocess_service.h"
 #include "api/service.h"
 #include "core/error.h"
 #include "core/frames/geodetic.h"
 #include "core/orbit/tle_fit.h"
 #include "ingest/tle.h"
 #include "storage/job_store.h"
+#include "storage/maintenance.h"
 #include "storage/precise_store.h"
 #include "storage/provenance.h"
 #include "storage/satellite_store.h"
@@ -129,6 +133,7 @@ class OdRunPipeline : public ::testing::Test {
     const std::string db = (g->dir / "ogns.db").string();
     g->svc = std::make_unique<Service>(ServiceConfig{db}, storage::Database::open(db), std::chrono::system_clock::now());
     g->registry.add("od_run", &executeOdRunJob);
+    g->registry.add("reprocess", &executeReprocessJob);
     g->svc->context().db->with([&](storage::Database& d) {
       storage::TokenStore t(d);
       g->viewer = t.create("viewer", storage::Role::kViewer).secret;
@@ -180,10 +185,18 @@ class OdRunPipeline : public ::testing::Test {
     g->tle_id = upload(tle, "grace_a.tle");
 
     const Json window = {{"start", gpst(1, 0)}, {"end", gpst(3, 0)}};
-    g->sps_run = odRun({{"satellite", "GRACE-A"}, {"method", "sps"}, {"window", window}});
-    g->rdekf_run = odRun({{"satellite", "GRACE-A"}, {"method", "rdekf"}, {"window", window}});
-    g->sgp4_run = odRun({{"satellite", 1}, {"method", "sgp4"}, {"window", window},
-                         {"configuration", {{"step_s", 30}}}});
+    // Wall time of each run (job claimed to stored), printed for bench/RESULTS.md, never asserted.
+    auto timed = [](const char* what, const Json& body) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const std::int64_t id = odRun(body);
+      std::printf("od-run %s over 2 h: %.0f ms\n", what,
+                  std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+      return id;
+    };
+    g->sps_run = timed("sps", {{"satellite", "GRACE-A"}, {"method", "sps"}, {"window", window}});
+    g->rdekf_run = timed("rdekf", {{"satellite", "GRACE-A"}, {"method", "rdekf"}, {"window", window}});
+    g->sgp4_run = timed("sgp4", {{"satellite", 1}, {"method", "sgp4"}, {"window", window},
+                                 {"configuration", {{"step_s", 30}}}});
   }
   static void TearDownTestSuite() {
     if (!g) return;
@@ -388,6 +401,11 @@ TEST_F(OdRunPipeline, ScheduleFromTheRdekfRunTracesToItsInputsAndMovesThroughIts
     audited = static_cast<int>(q.int64(0));
   });
   EXPECT_GE(audited, 11);  // 2 creations + 9 steps (403s never reach the handler)
+  // ogns db check: integrity and invariants (provenance included) hold after all of it.
+  g->svc->context().db->with([&](storage::Database& d) {
+    const storage::CheckReport rep = storage::checkDatabase(d);
+    for (const auto& p : rep.problems) ADD_FAILURE() << p;
+  });
 }
 
 TEST_F(OdRunPipeline, BadRequestsAreRefusedBeforeAnyJobIsQueued) {
@@ -469,6 +487,87 @@ TEST_F(OdRunPipeline, BestStateAtATimeAndTleHistory) {
   ASSERT_EQ(tles["items"].size(), 1u);
   EXPECT_EQ(tles["items"][0]["norad_id"], 27391);
   EXPECT_EQ(tles["items"][0]["file_id"], g->tle_id);
+}
+
+}  // namespace
+}  // namespace ogns::api
+
+namespace ogns::api {
+namespace {
+
+// Nightly reprocessing through the API (issue 7): POST /v1/reprocessing/run
+// over 01:00-02:00 GPST reprocesses every satellite with observations there
+// (GRACE-A only), stores one smoothed RDEKF run and a TLE fitted to it
+// through the ingest pipeline; GET /v1/reprocessing shows the job and its
+// result. Bounds: the smoothed RDEKF is a few metres on GRACE-A (issue 4,
+// 2-3 m RMS over the day; 10 m leaves room for the 1 h arc's start-up); an
+// SGP4 mean-element fit over one hour of a 480 km orbit leaves residuals of
+// tens to a few hundred metres (SGP4's own model error; core/orbit/tle_fit.h),
+// so 1 km catches a fit that failed without being a precision test.
+TEST_F(OdRunPipeline, ReprocessingRunsEachSatelliteWithObservationsAndIngestsAFittedTle) {
+  const auto tles_before = js(call("GET", "/v1/satellites/1/tles"))["items"].size();
+  const Response r = call("POST", "/v1/reprocessing/run", {{"window", {{"start", gpst(1, 0)}, {"end", gpst(2, 0)}}}});
+  ASSERT_EQ(r.status, 202) << r.body;
+  const Json queued = js(r);
+  EXPECT_EQ(queued["job"]["kind"], "reprocess");
+  const std::int64_t job = queued["job"]["id"].get<std::int64_t>();
+  runQueuedJobs();
+  const Json j = js(call("GET", "/v1/jobs/" + std::to_string(job), nullptr, {}, &g->viewer));
+  ASSERT_EQ(j["status"], "succeeded") << j.dump();
+  const Json& res = j["result"];
+  EXPECT_EQ(res["runs"], 1);
+  EXPECT_EQ(res["failed"], 0);
+  ASSERT_EQ(res["satellites"].size(), 1u) << res.dump();
+  const Json& s = res["satellites"][0];
+  EXPECT_EQ(s["name"], "GRACE-A");
+  EXPECT_EQ(s["status"], "succeeded");
+  EXPECT_TRUE(s["error"].is_null()) << s.dump();
+  ASSERT_TRUE(s["metrics"].contains("truth_pos_rmse_m")) << s.dump();
+  EXPECT_LT(s["metrics"]["truth_pos_rmse_m"].get<double>(), 10.0);
+  ASSERT_TRUE(s["tle"].is_object()) << s.dump();
+  ASSERT_FALSE(s["tle"].contains("skipped")) << s.dump();
+  EXPECT_LT(s["tle"]["fit_rms_m"].get<double>(), 1000.0);
+  std::printf("reprocess 1 h: RDEKF+smoother %.2f m RMS vs truth; TLE fit %.1f m RMS over %d states\n",
+              s["metrics"]["truth_pos_rmse_m"].get<double>(), s["tle"]["fit_rms_m"].get<double>(),
+              s["tle"]["samples"].get<int>());
+
+  // The run is a normal OD run (smoothed RDEKF) and the TLE a normal file and element set.
+  const std::int64_t run = s["run_id"].get<std::int64_t>();
+  const Json od = js(call("GET", "/v1/od-runs/" + std::to_string(run)));
+  EXPECT_EQ(od["method"], "rdekf");
+  EXPECT_EQ(od["configuration"]["configuration"]["smooth"], true) << od.dump();  // the stored request
+  const Json file = js(call("GET", "/v1/files/" + std::to_string(s["tle"]["file_id"].get<std::int64_t>())));
+  EXPECT_EQ(file["original_name"], "fitted-27391-run" + std::to_string(run) + ".tle") << file.dump();
+  EXPECT_EQ(js(call("GET", "/v1/satellites/1/tles"))["items"].size(), tles_before + 1);
+
+  // GET /v1/reprocessing: the defaults and this job, newest first.
+  const Json view = js(call("GET", "/v1/reprocessing", nullptr, {}, &g->viewer));
+  EXPECT_EQ(view["defaults"]["method"], "rdekf");
+  EXPECT_EQ(view["defaults"]["configuration"]["smooth"], true);
+  ASSERT_FALSE(view["last"].empty());
+  EXPECT_EQ(view["last"][0]["id"], job);
+  EXPECT_EQ(view["last"][0]["result"]["satellites"][0]["run_id"], run);
+}
+
+// Bad reprocessing requests are 4xx before anything is queued.
+TEST_F(OdRunPipeline, BadReprocessingRequestsQueueNothing) {
+  auto count = [] {
+    return g->svc->context().db->with([](storage::Database& d) { return storage::JobStore(d).latest("reprocess", 100).size(); });
+  };
+  const std::size_t before = count();
+  const Json w = {{"start", gpst(1, 0)}, {"end", gpst(2, 0)}};
+  EXPECT_EQ(call("POST", "/v1/reprocessing/run", {{"since", "last week"}}).status, 400);
+  EXPECT_EQ(call("POST", "/v1/reprocessing/run", {{"since", "yesterday"}, {"window", w}}).status, 400);
+  EXPECT_EQ(call("POST", "/v1/reprocessing/run", {{"window", {{"start", gpst(2, 0)}, {"end", gpst(1, 0)}}}}).status, 400);
+  EXPECT_EQ(call("POST", "/v1/reprocessing/run",
+                 {{"window", {{"start", "2007-03-01T00:00:00Z"}, {"end", "2007-03-21T00:00:00Z"}}}}).status, 400);
+  EXPECT_EQ(call("POST", "/v1/reprocessing/run", {{"window", w}, {"method", "sgp4"}}).status, 400);
+  EXPECT_EQ(call("POST", "/v1/reprocessing/run", {{"window", w}, {"satellites", {"GRACE-Z"}}}).status, 404);
+  EXPECT_EQ(call("POST", "/v1/reprocessing/run", {{"window", w}, {"satellites", {"GRACE-A"}},
+                                                  {"configuration", {{"force_model", "magic"}}}}).status, 400);
+  EXPECT_EQ(call("POST", "/v1/reprocessing/run", {{"window", w}, {"typo", true}}).status, 400);
+  EXPECT_EQ(call("POST", "/v1/reprocessing/run", {{"window", w}}, {}, &g->viewer).status, 403);
+  EXPECT_EQ(count(), before);
 }
 
 }  // namespace
