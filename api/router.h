@@ -36,6 +36,7 @@ struct RouteInfo {
   bool file_body = false;            // the server spools the body to a file (Request::body_file): uploads
   bool blocking = false;             // long handler (ingest, computation): the server runs it off the I/O
                                      // threads so other requests keep their latency (file_body implies it)
+  bool cacheable = false;            // GET whose answer depends only on the database (api/response_cache.h)
   std::string tag{};                 // OpenAPI grouping
   std::vector<QueryParam> query{};
   nlohmann::json request_schema{};   // JSON schema of the body (null = no body)

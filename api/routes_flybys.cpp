@@ -14,6 +14,7 @@ namespace ogns::api {
 void addFlybyRoutes(Router& r, ServiceContext& ctx) {
   RouteInfo list{"GET", "/v1/flybys",
                  "Predict flybys of targets: exact predictor on an OD run or SGP4, or the thesis's onboard predictor"};
+  list.cacheable = true;
   list.tag = "flybys";
   list.query = {{"satellite", "satellite id, name or NORAD id", "string", true},
                 {"targets", "comma-separated target names or ids", "string", true},

@@ -65,6 +65,7 @@ void addScheduleRoutes(Router& r, ServiceContext& ctx) {
   });
 
   RouteInfo list{"GET", "/v1/schedules", "List schedules, optionally of one satellite"};
+  list.cacheable = true;
   list.tag = "schedules";
   list.query = {{"after", "page cursor", "integer"}, {"limit", "1..1000", "integer"},
                 {"satellite", "satellite id, name or NORAD id"}};
@@ -81,6 +82,7 @@ void addScheduleRoutes(Router& r, ServiceContext& ctx) {
   });
 
   RouteInfo show{"GET", "/v1/schedules/{id}", "Show a schedule: windows, reasons, status history and provenance"};
+  show.cacheable = true;
   show.tag = "schedules";
   r.add(show, [&ctx](const Request&, const PathParams& pp) {
     const std::int64_t id = pathId(pp.at("id"), "id");
@@ -88,6 +90,7 @@ void addScheduleRoutes(Router& r, ServiceContext& ctx) {
   });
 
   RouteInfo diff{"GET", "/v1/schedules/{id}/diff", "Windows added, removed and moved against the last approved schedule"};
+  diff.cacheable = true;
   diff.tag = "schedules";
   r.add(diff, [&ctx](const Request&, const PathParams& pp) {
     const std::int64_t id = pathId(pp.at("id"), "id");
@@ -123,6 +126,7 @@ void addScheduleRoutes(Router& r, ServiceContext& ctx) {
   }
 
   RouteInfo commands{"GET", "/v1/schedules/{id}/commands", "The schedule's time-tagged receiver commands: JSON or CSV"};
+  commands.cacheable = true;
   commands.tag = "schedules";
   commands.query = {{"format", "json (default) | csv"}};
   r.add(commands, [&ctx](const Request& req, const PathParams& pp) {

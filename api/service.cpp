@@ -57,12 +57,24 @@ Response Service::handle(Request req) const {
                                    {.expected = storage::roleName(*m.info->min_role), .got = storage::roleName(token->role)}));
       }
     }
+    // Cacheable GETs: the same path and query on the same database content
+    // give the same answer (the role was checked above; answers do not
+    // depend on who asks).
+    std::string cache_key;
+    storage::ChangeToken token;
+    if (m.info->cacheable && req.method == "GET") {
+      cache_key = req.path;
+      for (const auto& [k, v] : req.query) cache_key += '\n' + k + '=' + v;
+      token = ctx_->db->with([](storage::Database& db) { return db.changeToken(); });
+      if (auto hit = ctx_->cache.find(cache_key, token)) return std::move(*hit);
+    }
     Response resp;
     try {
       resp = (*m.handler)(req, m.params);
     } catch (const Error& e) {
       resp = errorResponse(e);
     }
+    if (!cache_key.empty() && resp.status == 200) ctx_->cache.put(cache_key, token, resp);
     if (m.info->mutating && req.principal) {
       storage::AuditEntry a;
       a.token_id = req.principal->token_id;

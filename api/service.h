@@ -10,6 +10,7 @@
 #include <string>
 
 #include "api/metrics.h"
+#include "api/response_cache.h"
 #include "api/router.h"
 #include "storage/database.h"
 
@@ -42,6 +43,7 @@ struct ServiceContext {
   std::unique_ptr<DatabaseHandle> db;
   std::chrono::system_clock::time_point started_at;
   Metrics metrics;
+  ResponseCache cache;  // cacheable GETs (flybys, schedules)
 };
 
 class Service {

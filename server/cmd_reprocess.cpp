@@ -141,7 +141,7 @@ void runReprocessCommand(const ReprocessFlags& f) {
   }
 
   api::ServiceContext svc{api::ServiceConfig{f.db}, std::make_unique<api::DatabaseHandle>(std::move(db0)),
-                          std::chrono::system_clock::now(), {}};
+                          std::chrono::system_clock::now(), {}, {}};
   const storage::JobRecord queued = svc.db->with([&](storage::Database& db) {
     return storage::JobStore(db).enqueue("reprocess", api::reprocessJobParams(req).dump(), "cli");
   });

@@ -228,6 +228,14 @@ void Database::execConstant(const char* sql) const {
   }
 }
 
+ChangeToken Database::changeToken() const {
+  ChangeToken t;
+  Statement q = prepare("PRAGMA data_version");
+  if (q.step()) t.data_version = q.int64(0);
+  t.own_changes = static_cast<std::int64_t>(sqlite3_total_changes64(db_));
+  return t;
+}
+
 int Database::schemaVersion() const {
   Statement has(db_, "SELECT count(*) FROM sqlite_master WHERE type='table' AND name='schema_migrations'");
   has.step();

@@ -98,6 +98,16 @@ struct OpenOptions {
   std::string vfs;            // SQLite VFS name; empty = the default (tests inject faults through their own)
 };
 
+// What changed in the database since an earlier reading: PRAGMA
+// data_version (moves when another connection commits) and this
+// connection's total changes (moves when it writes). Equal tokens mean the
+// same content as seen by this connection (api/response_cache.h).
+struct ChangeToken {
+  std::int64_t data_version = -1;
+  std::int64_t own_changes = -1;
+  bool operator==(const ChangeToken&) const = default;
+};
+
 class Database {
  public:
   // Opens (and by default creates and migrates) the database at `path`.
@@ -116,6 +126,8 @@ class Database {
   Statement prepare(std::string_view sql) const { return Statement(db_, sql); }
   // For constant SQL text only (DDL, PRAGMA); never for input-derived text.
   void execConstant(const char* sql) const;
+
+  ChangeToken changeToken() const;
 
   // Highest applied migration number (0 for an empty database).
   int schemaVersion() const;
