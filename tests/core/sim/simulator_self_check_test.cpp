@@ -42,8 +42,9 @@
 //     satellites without one), flybys of six cities by the exact predictor,
 //     the duty-cycle schedule (buffer 60 s, TTFF 180 s), the receiver
 //     re-simulated with exactly those on windows (so the TTFF and fresh
-//     tracking arcs come from the simulator), and the RDEKF started from SPS
-//     in each window as the fine navigator. Asserted: every scored flyby of
+//     tracking arcs come from the simulator), and the fine navigator of
+//     core/ogns/rdekf_fine_navigator.h (RDEKF from the first validated SPS
+//     fix of each window, as `ogns ogns-sim` runs it). Asserted: every scored flyby of
 //     the truth orbit (exact predictor on it) is covered by fine states, and
 //     their pooled position RMSE <= 1.25 K_eq (the filter has run only the
 //     60 s buffer and the timing margin when a flyby starts, so it is still
@@ -71,7 +72,9 @@
 #include "core/gnss/sps_measurement.h"
 #include "core/ogns/duty_cycle_schedule.h"
 #include "core/ogns/ogns_simulation.h"
+#include "core/ogns/rdekf_fine_navigator.h"
 #include "core/orbit/rdekf_job.h"
+#include "core/orbit/rdekf_measurements.h"
 #include "core/orbit/tle_fit.h"
 #include "core/sim/mission_simulator.h"
 #include "tests/core/flyby/grace_truth.h"
@@ -215,43 +218,30 @@ RdekfCheck runRdekf(const SimulatedDay& d) {
   return c;
 }
 
-// The RDEKF started from SPS in each receiver window, on the epochs the
-// windowed simulation made.
-class RdekfFineNavigator final : public FineNavigator {
- public:
-  RdekfFineNavigator(const SimulatedDay& d, const Instant& grid0) : d_(d), grid0_(grid0) {}
-  FineArc run(const Instant& gps_on, const Instant& first_fix, const Instant& gps_off, double step_s) override {
-    FineArc a;
-    std::vector<ObservationEpoch> w;
-    for (const ObservationEpoch& e : d_.epochs)
-      if (!(e.t < gps_on) && !(gps_off < e.t)) w.push_back(e);
-    if (w.empty()) {
-      a.note = "no observation in the window";
-      return a;
-    }
-    orbit::RdekfJobConfig c = rdekfConfig();
-    const double k = std::ceil((first_fix - grid0_).toSeconds() / step_s - 1e-9);
-    c.start = grid0_ + Duration::seconds(k * step_s);
-    c.stop = gps_off;
-    c.output_step_s = step_s;
-    try {
-      const orbit::RdekfJobResult r = orbit::runRdekfJob(d_.header, w, d_.sim->gpsStore(), c);
-      for (const orbit::RdekfOutputState& s : r.run.states) a.states.push_back({s.t, s.s, true});
-      a.measurements_used = static_cast<int>(r.run.counters.epochs_updated);
-    } catch (const Error& e) {
-      a.note = e.message();
-      return a;
-    }
-    a.ok = !a.states.empty();
-    a.initialised = a.ok ? a.states.front().t : first_fix;
-    return a;
-  }
-  std::string describe() const override { return "RDEKF (best) from SPS, simulated windows"; }
-
- private:
-  const SimulatedDay& d_;
-  Instant grid0_;
+// The inputs of core/ogns/rdekf_fine_navigator.h, as `ogns ogns-sim` reads
+// them from a file: SPS epochs and RDEKF measurement epochs (C1).
+struct FineInputs {
+  std::vector<SpsEpoch> sps;
+  SpsAvailability availability;
+  std::vector<orbit::MeasurementEpoch> epochs;
 };
+
+FineInputs fineInputs(const SimulatedDay& d) {
+  FineInputs in;
+  const SpsMeasurementExtractor ex(d.header);
+  in.availability = ex.availability();
+  orbit::MeasurementBuildOptions mo;
+  mo.observable = orbit::PseudorangeObservable::kC1;
+  orbit::MeasurementBuilder builder(d.header, d.sim->gpsStore(), mo);
+  SpsEpoch se;
+  orbit::MeasurementEpoch me;
+  for (const ObservationEpoch& e : d.epochs) {
+    ex.extract(e, se);
+    if (!se.sats.empty()) in.sps.push_back(se);
+    if (builder.build(e, me)) in.epochs.push_back(me);
+  }
+  return in;
+}
 
 std::vector<Target> sixCities() {
   const std::vector<Target> all = test::loadCities23();
@@ -308,7 +298,14 @@ OgnsCheck runOgnsOn(const SimulatedDay& day) {
       simulate(day.sim->scenario().hours, day.sim->scenario().receiver.ionosphere.enabled, day.sim->scenario().seed, on);
   EXPECT_GT(windowed.sim->observationStats().epochs_ttff, 0);
 
-  RdekfFineNavigator fine(windowed, start);
+  // Fine navigator: core/ogns/rdekf_fine_navigator.h (as `ogns ogns-sim`),
+  // the self-check's RDEKF configuration, one measurement epoch per 10 s.
+  const FineInputs in = fineInputs(windowed);
+  RdekfFineNavigatorConfig fc;
+  fc.filter = rdekfConfig().filter;
+  fc.measurement_interval_s = 10.0;
+  fc.grid_start = start;
+  RdekfFineNavigator fine(windowed.sim->gpsStore(), in.sps, in.availability, in.epochs, fc);
   const OgnsRunResult r = runOgns(coarse, fine, windowed.sim->truth(), targets, c, tle.elements.object_name);
   EXPECT_EQ(r.schedule.windows.size(), plan.windows.size());
   OgnsCheck o;
