@@ -18,7 +18,7 @@
 // (DLL noise 0.5 m at 47 dB-Hz .. 1.9 m at 35 dB-Hz, Kaplan & Hegarty 2006
 // ch. 5; multipath 1 m exp(-E / 15 deg), tau 2 min; SIS 0.6 m, tau 1 h;
 // LEO ionosphere: Klobuchar column x 36 % above 500 km x thin-shell mapping,
-// leo_ionosphere.h) K_eq ~ 3.9 m, of which the ionosphere ~2.6 m: a
+// leo_ionosphere.h) K_eq ~ 4.0 m, of which the ionosphere ~2.7 m: a
 // single-frequency receiver in orbit has no correction for it (Klobuchar is
 // for ground users), so it stays in every solution as a mostly radial bias.
 //
