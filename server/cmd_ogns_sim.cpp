@@ -163,7 +163,7 @@ struct Run {
   std::vector<RdekfFineNavigator::WindowRecord> windows;
 };
 
-nlohmann::ordered_json runJson(const Run& r, bool with_flybys) {
+nlohmann::ordered_json runJson(const Run& r, bool with_flybys, const ItrfEphemeris& truth) {
   const OgnsRunResult& x = r.result;
   nlohmann::ordered_json j;
   j["mask_deg"] = r.mask_deg;
@@ -227,6 +227,22 @@ nlohmann::ordered_json runJson(const Run& r, bool with_flybys) {
                                 {"gps_off_utc", w.gps_off.toIso8601(0)},
                                 {"on_min", w.onSeconds() / 60.0},
                                 {"fine", k < x.arcs.size() ? x.arcs[k].note : ""}};
+      // The fix the RDEKF started from, against the truth (diagnostics of the IC).
+      // (The navigator keeps a record per run() call; windows shorter than the TTFF have none.)
+      const auto rec = std::find_if(r.windows.begin(), r.windows.end(),
+                                    [&](const RdekfFineNavigator::WindowRecord& c) { return c.gps_on == w.gps_on; });
+      if (rec != r.windows.end() && rec->ic_satellites > 0) {
+        const RdekfFineNavigator::WindowRecord& wr = *rec;
+        jw["ic_rejected"] = wr.ic_rejected;
+        const StateItrf t = truth.stateAt(wr.ic_t);
+        jw["ic_utc"] = wr.ic_t.toIso8601(0);
+        jw["ic_satellites"] = wr.ic_satellites;
+        jw["ic_pdop"] = wr.ic_pdop;
+        jw["ic_residual_rms_m"] = wr.ic_residual_rms_m;
+        jw["ic_velocity_rms"] = wr.ic_velocity_rms;
+        jw["ic_pos_err_m"] = (wr.ic_r_itrf_m - t.r_m).norm();
+        jw["ic_vel_err_mps"] = (wr.ic_v_itrf_mps - t.v_mps).norm();
+      }
       ws.push_back(jw);
     }
     j["window_list"] = ws;
@@ -400,7 +416,7 @@ void runSim(SimFlags o) {
                      {"output_step_s", o.output_step_s},
                      {"on_time", "GPS_ON to GPS_OFF, TTFF included"}};
     nlohmann::ordered_json jr = nlohmann::ordered_json::array();
-    for (const Run& r : runs) jr.push_back(runJson(r, o.flybys));
+    for (const Run& r : runs) jr.push_back(runJson(r, o.flybys, *truth));
     j["runs"] = jr;
     std::fprintf(out, "%s\n", j.dump(2).c_str());
     return;

@@ -76,40 +76,7 @@ FineArc RdekfFineNavigator::run(const Instant& gps_on, const Instant& first_fix,
   rec.first_fix = first_fix;
   rec.gps_off = gps_off;
 
-  // --- 1. initial condition from a fresh SPS solver (nothing before first_fix) ---
-  auto lo = std::lower_bound(sps_epochs_.begin(), sps_epochs_.end(), first_fix,
-                             [](const SpsEpoch& e, const Instant& t) { return e.t_tag < t; });
-  SpsSolver solver(gps_, config_.sps, availability_);
-  SpsSolution sol;
-  std::optional<orbit::KinematicFix> first_valid;
-  std::optional<orbit::InitialCondition> ic;
-  int with_fix = 0;
-  for (auto it = lo; it != sps_epochs_.end() && it->t_tag < gps_off; ++it) {
-    ++rec.sps_epochs;
-    if (!solver.solve(*it, sol) || !validated(sol.quality)) continue;
-    const orbit::KinematicFix fix = toFix(sol);
-    ++with_fix;
-    if (fix.v_itrf_mps) {
-      ic = orbit::initialFromSpsAndCarrierPhase(fix, config_.sigmas);
-      break;
-    }
-    if (with_fix >= config_.max_ic_epochs && first_valid) {
-      ic = orbit::initialFromSps(*first_valid, fix, config_.sigmas);
-      break;
-    }
-    if (!first_valid) first_valid = fix;
-  }
-  if (!ic) {
-    rec.initial_condition = "no validated SPS fix in the window";
-    arc.note = rec.initial_condition;
-    records_.push_back(rec);
-    return arc;
-  }
-  rec.initial_condition = ic->description;
-  rec.ic_delay_s = (ic->t - first_fix).toSeconds();
-
-  // --- 2. the RDEKF from the initial condition to GPS_OFF ---------------------------
-  // The window's epochs, one per measurement slot of the output grid.
+  // --- 1. the window's measurement epochs, one per measurement slot of the output grid
   std::vector<orbit::MeasurementEpoch> win;
   long long last_slot = 0;
   bool have_slot = false;
@@ -127,13 +94,80 @@ FineArc RdekfFineNavigator::run(const Instant& gps_on, const Instant& first_fix,
   const double ttff_s = (first_fix - gps_on).toSeconds();
   const orbit::MeasurementSchedule schedule =
       orbit::MeasurementSchedule::windows({{first_fix - Duration::seconds(ttff_s), gps_off}}, ttff_s);
-  const orbit::ArcFrame frame(ic->t, config_.eop);
   orbit::RdekfRunOptions o;
   o.start = config_.grid_start;
   o.stop = gps_off;
   o.output_step_s = step_s;
   o.carrier_smoothing = config_.smoothing;
-  const orbit::RdekfRunResult r = orbit::runRdekf(config_.filter, frame, win, schedule, *ic, o);
+
+  // --- 2. initial condition from a fresh SPS solver (nothing before first_fix), ---
+  //        validated by the filter's first measurement update
+  // A fix that passed RAIM can still be tens of metres off: right after the
+  // first fix the solver has no exclusion memory and its code is unsmoothed,
+  // and with little redundancy FDE can exclude the wrong satellite (GRACE-A,
+  // 2007-03-21 07:13 UTC: G05 biased, G02 excluded instead, PDOP 4.7 after the
+  // exclusion, the fix 55 m off with a 1.2 m residual RMS). Its TDCP velocity
+  // is fine, and the filter started from it with the SPS sigma (10 m) then
+  // gates out the good measurements and converges to the biased geometry,
+  // staying there for ~10 min. The test is the filter's own: the IC with its
+  // covariance P0 predicts the next measurement epoch, whose innovations are
+  // tested (innovation gate, w-test exclusions, epoch NIS against
+  // chi-square(n), RobustnessConfig); an IC whose first processed epoch the
+  // filter rejects is inconsistent with independent measurements 10 s later
+  // at its stated sigma, and the next validated fix is tried instead (Teunissen's
+  // DIA procedure applied to the prior: detection by the predicted residuals,
+  // identification as the IC, adaptation by a new IC). At most
+  // `max_ic_candidates` are tried; the last one is kept if all fail.
+  auto lo = std::lower_bound(sps_epochs_.begin(), sps_epochs_.end(), first_fix,
+                             [](const SpsEpoch& e, const Instant& t) { return e.t_tag < t; });
+  SpsSolver solver(gps_, config_.sps, availability_);
+  SpsSolution sol;
+  std::optional<orbit::KinematicFix> first_valid;
+  std::optional<orbit::InitialCondition> ic;
+  std::optional<orbit::RdekfRunResult> run_result;
+  int with_fix = 0;
+  for (auto it = lo; it != sps_epochs_.end() && it->t_tag < gps_off; ++it) {
+    ++rec.sps_epochs;
+    if (!solver.solve(*it, sol) || !validated(sol.quality)) continue;
+    const orbit::KinematicFix fix = toFix(sol);
+    ++with_fix;
+    std::optional<orbit::InitialCondition> candidate;
+    if (fix.v_itrf_mps) {
+      candidate = orbit::initialFromSpsAndCarrierPhase(fix, config_.sigmas);
+    } else if (with_fix >= config_.max_ic_epochs && first_valid) {
+      candidate = orbit::initialFromSps(*first_valid, fix, config_.sigmas);
+    }
+    if (!first_valid) first_valid = fix;
+    if (!candidate) continue;
+    const orbit::ArcFrame frame(candidate->t, config_.eop);
+    orbit::RdekfRunResult r = orbit::runRdekf(config_.filter, frame, win, schedule, *candidate, o);
+    ic = std::move(candidate);
+    run_result = std::move(r);
+    rec.ic_residual_rms_m = sol.residual_rms_m;
+    rec.ic_velocity_rms = sol.has_velocity ? sol.velocity_rms : 0.0;
+    rec.ic_satellites = fix.satellites;
+    rec.ic_pdop = fix.pdop;
+    const auto first_processed = std::find_if(run_result->epochs.begin(), run_result->epochs.end(),
+                                              [](const orbit::RdekfEpochRecord& e) { return e.processed; });
+    const bool consistent =
+        first_processed == run_result->epochs.end() || first_processed->result.outcome != orbit::EpochOutcome::kRejected;
+    if (consistent || rec.ic_rejected + 1 >= config_.max_ic_candidates) break;
+    ++rec.ic_rejected;
+  }
+  if (!ic) {
+    rec.initial_condition = "no validated SPS fix in the window";
+    arc.note = rec.initial_condition;
+    records_.push_back(rec);
+    return arc;
+  }
+  rec.initial_condition = ic->description;
+  rec.ic_t = ic->t;
+  rec.ic_r_itrf_m = ic->x.segment<3>(0);
+  rec.ic_v_itrf_mps = ic->x.segment<3>(3);
+  rec.ic_delay_s = (ic->t - first_fix).toSeconds();
+
+  // --- 3. the RDEKF from the initial condition to GPS_OFF (run above) ---------------
+  const orbit::RdekfRunResult& r = *run_result;
   rec.counters = r.counters;
   arc.ok = !r.states.empty();
   arc.initialised = ic->t;
@@ -141,8 +175,10 @@ FineArc RdekfFineNavigator::run(const Instant& gps_on, const Instant& first_fix,
   for (const orbit::RdekfOutputState& s : r.states) arc.states.push_back({s.t, s.s, true});
   arc.measurements_used = static_cast<int>(r.counters.epochs_updated);
   char buf[240];
-  std::snprintf(buf, sizeof buf, "IC %.0f s after the first fix (%s); %lld updates, %lld rejected, %lld re-inits",
-                rec.ic_delay_s, orbit::initialConditionKindName(ic->kind),
+  std::snprintf(buf, sizeof buf,
+                "IC %.0f s after the first fix (%s, %d earlier IC(s) rejected by the first update); %lld updates, "
+                "%lld rejected, %lld re-inits",
+                rec.ic_delay_s, orbit::initialConditionKindName(ic->kind), rec.ic_rejected,
                 static_cast<long long>(r.counters.epochs_updated), static_cast<long long>(r.counters.epochs_rejected),
                 static_cast<long long>(r.counters.reinitialisations));
   arc.note = buf;

@@ -14,7 +14,11 @@
 //      first `max_ic_epochs` has a velocity, two validated fixes are
 //      differenced (orbit::initialFromSps, thesis Algorithm 3.2's last lines).
 //      The SPS position (at GPS time t_tag - b/c) is moved to the epoch's
-//      time tag with its velocity, the time axis of the filter.
+//      time tag with its velocity, the time axis of the filter. The IC is
+//      validated by the filter: when the RDEKF started from it rejects its
+//      first measurement epoch (innovation / NIS test with the IC's
+//      covariance), the IC is inconsistent with the measurements and the
+//      next validated fix is tried (at most `max_ic_candidates`).
 //   2. the RDEKF runs from that epoch to GPS_OFF on the receiver window
 //      (MeasurementSchedule::windows: carrier smoothing, when configured,
 //      restarts in every window), with the epochs decimated to one per
@@ -46,6 +50,7 @@ struct RdekfFineNavigatorConfig {
   orbit::InitialConditionSigmas sigmas;        // of the initial condition
   double measurement_interval_s = 10.0;        // one measurement epoch per slot [s] (thesis: 10 s)
   int max_ic_epochs = 12;                      // epochs to wait for a fix with velocity before differencing
+  int max_ic_candidates = 6;                   // ICs tried when the filter's first update rejects them (step 1)
   Instant grid_start;                          // output grid origin (OgnsConfig::start)
   EarthOrientation eop;                        // of the filter's arc frames
 };
@@ -69,6 +74,12 @@ class RdekfFineNavigator final : public FineNavigator {
     std::string initial_condition;  // orbit::InitialCondition::description, or why none
     double ic_delay_s = 0.0;        // initial condition time - first_fix [s]
     int sps_epochs = 0;             // epochs given to SPS before the initial condition
+    int ic_rejected = 0;            // earlier candidate ICs the filter's first update rejected
+    // The fix the initial condition was taken from (diagnostics; all zero without one).
+    Instant ic_t;
+    Eigen::Vector3d ic_r_itrf_m = Eigen::Vector3d::Zero(), ic_v_itrf_mps = Eigen::Vector3d::Zero();
+    int ic_satellites = 0;
+    double ic_pdop = 0.0, ic_residual_rms_m = 0.0, ic_velocity_rms = 0.0;
     orbit::RdekfCounters counters;
   };
   const std::vector<WindowRecord>& windows() const { return records_; }

@@ -122,9 +122,15 @@ TEST(OgnsSimRef, GraceADayRdekfFineNavigatorCoversEveryFlyby) {
     // The flyby position RMSE (the thesis's 24.5 m is pooled over its flybys).
     EXPECT_LE(std::sqrt(sr[m] / static_cast<double>(std::max<std::size_t>(n[m], 1))), 10.0) << "mask " << (m ? 30 : 0);
   }
-  // Reported, not bounded: single flybys whose window starts from a poor
-  // SPS initial condition stay at tens of metres (bench/RESULTS.md).
+  // The 10 m also for every single flyby and every run, not only
+  // pooled. Before the navigator validated its IC with the filter's first
+  // update, one window (Auckland 07:13 UTC) started from a fix 55 m off and
+  // its flyby had 45.9 m RMSE (the run 23.5 m); now the worst flyby is
+  // 6.21 m (Reykjavik 06:19 UTC, max elevation 6.8 deg, 0 deg mask) and the
+  // worst run 3.22 m (Halifax, 30 deg; bench/RESULTS.md): 10 m holds with a 1.6x margin.
   std::printf("[ ogns-sim ] worst single-flyby RMSE %.2f m, worst single-target run %.2f m\n", worst_rmse, worst_run_rmse);
+  EXPECT_LE(worst_rmse, 10.0) << "worst single flyby (6.21 m measured)";
+  EXPECT_LE(worst_run_rmse, 10.0) << "worst run (3.22 m measured)";
   // Thesis settings (60 s buffer, 3 min TTFF) at 30 deg: reported (1.55 % on this day).
   std::printf("[ ogns-sim ] thesis settings, mask 30 deg: max single-target duty %.3f %%\n", max_single_duty[1]);
 
