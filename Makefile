@@ -34,7 +34,7 @@ slow-test: build
 
 run: build
 	@mkdir -p $(dir $(DB))
-	@./$(BUILD_DIR)/server/ogns serve --port $(PORT) --db $(DB)
+	@./$(BUILD_DIR)/server/ogns serve --port $(PORT) --db $(DB) --demo
 
 bench: build
 	@for b in $(BUILD_DIR)/bench/*_bench; do echo "== $$b"; $$b; done

@@ -13,7 +13,9 @@ bool allDigits(const std::string& s) {
 storage::SatelliteRecord resolveSatelliteText(storage::Database& db, const std::string& text, const char* field) {
   storage::SatelliteStore store(db);
   std::optional<storage::SatelliteRecord> s = store.findByName(text);
-  if (!s && allDigits(text)) s = store.findByNorad(std::stoll(text));
+  // Digits: a NORAD id first (what operators type), else the satellite id.
+  if (!s && allDigits(text) && text.size() <= 12) s = store.findByNorad(std::stoll(text));
+  if (!s && allDigits(text) && text.size() <= 12) s = store.get(std::stoll(text));
   if (!s) {
     throw Error(ErrorCode::kNotFound,
                 "no satellite named '" + text + "' (give its id, name or NORAD id; see GET /v1/satellites)",

@@ -68,17 +68,7 @@ ReprocessRequest parseReprocessBody(storage::Database& db, const Json& body, con
       throw Error(ErrorCode::kInvalidArgument, "satellites must be an array (at most 1000) of ids, names or NORAD ids",
                   {.field = "satellites"});
     }
-    for (const Json& e : s) {
-      std::string text;
-      if (e.is_number_integer()) {
-        text = std::to_string(e.get<std::int64_t>());
-      } else if (e.is_string()) {
-        text = e.get<std::string>();
-      } else {
-        throw Error(ErrorCode::kInvalidArgument, "each satellite is an id, a name or a NORAD id", {.field = "satellites"});
-      }
-      r.satellite_ids.push_back(resolveSatelliteText(db, text, "satellites").id);
-    }
+    for (const Json& e : s) r.satellite_ids.push_back(resolveSatellite(db, e, "satellites").id);
   }
   if (auto m = optionalString(body, "method", 16)) {
     if (*m != "rdekf" && *m != "sps") {

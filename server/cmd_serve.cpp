@@ -4,6 +4,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 
@@ -12,6 +13,7 @@
 #include "core/error.h"
 #include "ogns_version.h"
 #include "server/command_registry.h"
+#include "server/demo_scenario.h"
 #include "server/http_server.h"
 #include "server/job_workers.h"
 #include "server/server_config.h"
@@ -29,6 +31,7 @@ struct ServeFlags {
   std::string listen, db, log_level;
   unsigned short port = 0;
   int threads = 0, workers = 0;
+  bool demo = false;
 };
 
 void ensureParentDir(const std::string& path) {
@@ -67,6 +70,18 @@ void runServe(const ServeFlags& f, const CLI::App& cmd) {
   api::Service service(api::ServiceConfig{c.db_path}, std::move(database), std::chrono::system_clock::now());
   api::JobRegistry registry;
   registerBuiltinJobs(registry);
+  DemoSummary demo;
+  if (f.demo) {
+    // The demo scenario (server/demo_scenario.h) beside the database.
+    const std::filesystem::path dir =
+        (c.db_path == ":memory:" ? std::filesystem::temp_directory_path() : std::filesystem::path(c.db_path).parent_path()) /
+        "demo";
+    demo = loadDemoScenario(service.context(), dir);
+    if (!demo.loaded) {
+      spdlog::info("demo not loaded: {}; the demo operator token (if this database holds the demo) is in {}",
+                   demo.reason, (dir / "token").string());
+    }
+  }
   JobWorkers workers(service.context(), registry, c.job_workers);
   c.http.upload_dir = c.upload_dir;  // uploads (POST /v1/files) are spooled there
   c.http.upload_limit = c.upload_limit_bytes;
@@ -75,6 +90,10 @@ void runServe(const ServeFlags& f, const CLI::App& cmd) {
   spdlog::info("ogns {} ({}) serving on http://{}:{}; database {} (schema {}); {} job worker(s)", OGNS_VERSION,
                OGNS_GIT_COMMIT, c.http.address, port, c.db_path, schema, c.job_workers);
   spdlog::info("configuration: {}", toJson(c).dump());
+  if (demo.loaded) {
+    std::printf("%s\n", demoInstructions(demo, "http://" + c.http.address + ":" + std::to_string(port)).c_str());
+    std::fflush(stdout);
+  }
   workers.start();
   server.run(true);
   spdlog::info("waiting for running jobs to finish");
@@ -94,6 +113,10 @@ void setupServe(CLI::App& app) {
   cmd->add_option("--db", f->db, "SQLite database file; created and migrated when missing [var/ogns.db]");
   cmd->add_option("--threads", f->threads, "HTTP I/O threads sharing one io_context [2]")->check(CLI::Range(1, 256));
   cmd->add_option("--workers", f->workers, "Job worker threads (OD runs, reprocessing) [1]")->check(CLI::Range(0, 64));
+  cmd->add_flag("--demo", f->demo,
+                "On an empty database, first load the demo: a simulated CubeSat day (ogns simulate), eight target "
+                "cities, a smoothed RDEKF run, a fitted TLE, a draft schedule and an operator token in <db dir>/demo/token "
+                "(what 'make run' does)");
   cmd->add_option("--log-level", f->log_level, "trace|debug|info|warn|error [info]")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   cmd->callback([f, cmd] { runServe(*f, *cmd); });

@@ -50,3 +50,8 @@ endif()
 add_test(NAME deploy.systemd_units_verify
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/deploy/check_systemd_units.sh" "${PROJECT_SOURCE_DIR}" $<TARGET_FILE:ogns>)
 set_tests_properties(deploy.systemd_units_verify PROPERTIES LABELS "unit" SKIP_RETURN_CODE 77)
+
+# README: the API tour's curl lines against `ogns serve --demo` (issue 8).
+add_test(NAME readme.curl_tour
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/readme/readme_curl_tour.sh" "${PROJECT_SOURCE_DIR}" $<TARGET_FILE:ogns>)
+set_tests_properties(readme.curl_tour PROPERTIES LABELS "integration" SKIP_RETURN_CODE 77 TIMEOUT 300)
