@@ -115,6 +115,17 @@ TEST_F(ServerIntegration, AuthenticationOverRealHttp) {
   auto bad = request(port_, http::verb::post, "/v1/targets", "{oops", op);
   EXPECT_EQ(bad.result_int(), 400);
   EXPECT_EQ(nlohmann::json::parse(bad.body())["error"]["code"], "invalid_argument");
+  // A revoked token is refused at once (no cache of verified tokens).
+  service_->context().db->with([&](storage::Database& db) {
+    storage::TokenStore t(db);
+    for (const auto& rec : t.list()) {
+      if (rec.name == "o") t.revoke(rec.id);
+    }
+  });
+  auto revoked = request(port_, http::verb::get, "/v1/targets", "", op);
+  EXPECT_EQ(revoked.result_int(), 401);
+  EXPECT_EQ(nlohmann::json::parse(revoked.body())["error"]["code"], "unauthorized");
+  EXPECT_EQ(request(port_, http::verb::get, "/v1/targets", "", viewer).result_int(), 200);
 }
 
 TEST_F(ServerIntegration, ConcurrentRequests) {
