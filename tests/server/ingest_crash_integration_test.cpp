@@ -97,7 +97,11 @@ TEST(IngestCrashIntegration, SigkillAtRandomPointsNeverLeavesAPartialFile) {
   const double full_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   std::mt19937 rng(20070321);
-  std::uniform_real_distribution<double> when(0.0, 1.15 * full_s);
+  // Kill points: 3 right after start, 14 inside the probe's duration
+  // (0.9 x: a loaded machine can make the probe slower than the runs), 3
+  // around and after its end (to land after the commit). With the earlier
+  // single 0..1.15 x spread a loaded run once had only 9 of 20 kills land.
+  std::uniform_real_distribution<double> during(0.0, 0.9 * full_s), late(0.9 * full_s, 1.3 * full_s);
   int killed = 0, completed_before_kill = 0, empty_after = 0, complete_after = 0;
   const int kRuns = 20;
   for (int run = 0; run < kRuns; ++run) {
@@ -105,7 +109,7 @@ TEST(IngestCrashIntegration, SigkillAtRandomPointsNeverLeavesAPartialFile) {
     const std::string db_path = (dir / ("run" + std::to_string(run) + ".db")).string();
     fs::copy_file(tmpl, db_path);
     // A few kills right after start (opening, hashing), the rest anywhere.
-    const double delay = run < 3 ? 0.002 * run : when(rng);
+    const double delay = run < 3 ? 0.002 * run : (run < 17 ? during(rng) : late(rng));
     const pid_t pid = spawnIngest(bin, db_path, obs);
     std::this_thread::sleep_for(std::chrono::duration<double>(delay));
     kill(pid, SIGKILL);
