@@ -92,6 +92,9 @@ DemoSummary loadDemoScenario(api::ServiceContext& ctx, const fs::path& dir) {
   const SimulationFiles sim = writeSimulation(so);
   d.start = sim.start.toIso8601(0);
   d.stop = sim.stop.toIso8601(0);
+  // A window well inside the OD run's states (they start at its first fix).
+  d.od_start = (sim.start + Duration::hours(1.0)).toIso8601(0);
+  d.od_stop = (sim.stop - Duration::hours(1.0)).toIso8601(0);
 
   ctx.db->with([&](storage::Database& db) {
     // 2. Satellite, targets, token.
@@ -192,7 +195,7 @@ std::string demoInstructions(const DemoSummary& d, const std::string& base) {
   s += "  curl -sf $OGNS/v1/health\n";
   s += "  curl -sf -H \"Authorization: Bearer $TOKEN\" $OGNS/v1/satellites\n";
   s += "  curl -sf -H \"Authorization: Bearer $TOKEN\" \"$OGNS/v1/flybys?satellite=" + std::to_string(d.satellite_id) +
-       "&targets=Berlin,Nairobi,Tokyo&start=" + d.start + "&end=" + d.stop + "&source=od\"\n";
+       "&targets=Berlin,Nairobi,Tokyo&start=" + d.od_start + "&end=" + d.od_stop + "&source=od\"\n";
   s += "  curl -sf -H \"Authorization: Bearer $TOKEN\" $OGNS/v1/schedules/" + std::to_string(d.schedule_id);
   return s;
 }

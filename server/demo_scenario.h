@@ -38,6 +38,7 @@ struct DemoSummary {
   std::string plan_start, plan_stop;  // the schedule's horizon
   double od_rmse_m = 0.0;  // RDEKF vs the simulated truth
   std::string start, stop;  // the simulated span, ISO 8601 UTC
+  std::string od_start, od_stop;  // a window inside the OD run (for the printed flyby query)
   std::string token;        // the demo operator token (also in <dir>/token)
   std::filesystem::path token_file;
   double seconds = 0.0;  // wall time of the load
