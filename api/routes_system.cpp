@@ -38,6 +38,17 @@ void addSystemRoutes(Router& r, ServiceContext& ctx) {
       storage::Statement q = db.prepare("SELECT status, count(*) FROM jobs GROUP BY status ORDER BY status");
       while (q.step()) extra += "ogns_jobs{status=\"" + q.text(0) + "\"} " + std::to_string(q.int64(1)) + "\n";
     });
+    // The GET response cache (api/response_cache.h).
+    const ResponseCache::Stats cs = ctx.cache.stats();
+    extra += "# HELP ogns_response_cache_requests Cacheable GETs by outcome (hit, miss, stale = recomputed after a write).\n"
+             "# TYPE ogns_response_cache_requests counter\n";
+    extra += "ogns_response_cache_requests{outcome=\"hit\"} " + std::to_string(cs.hits) + "\n";
+    extra += "ogns_response_cache_requests{outcome=\"miss\"} " + std::to_string(cs.misses) + "\n";
+    extra += "ogns_response_cache_requests{outcome=\"stale\"} " + std::to_string(cs.stale) + "\n";
+    extra += "# HELP ogns_response_cache_entries Answers held.\n# TYPE ogns_response_cache_entries gauge\n";
+    extra += "ogns_response_cache_entries " + std::to_string(cs.entries) + "\n";
+    extra += "# HELP ogns_response_cache_bytes Bytes of bodies held.\n# TYPE ogns_response_cache_bytes gauge\n";
+    extra += "ogns_response_cache_bytes " + std::to_string(cs.bytes) + "\n";
     Response resp;
     resp.content_type = "text/plain; version=0.0.4";
     resp.body = ctx.metrics.render(extra);

@@ -114,6 +114,11 @@ TEST_F(ServiceCache, RepeatedGetIsAHitAndAnyWriteMakesItStale) {
   ASSERT_EQ(call("GET", "/v1/targets").status, 200);
   EXPECT_EQ(cache.stats().hits, 2u);
   EXPECT_EQ(cache.stats().entries, 2u);
+  // What /metrics shows of it.
+  const Response m = call("GET", "/metrics");
+  ASSERT_EQ(m.status, 200);
+  EXPECT_NE(m.body.find("ogns_response_cache_requests{outcome=\"hit\"} 2\n"), std::string::npos) << m.body;
+  EXPECT_NE(m.body.find("ogns_response_cache_entries 2\n"), std::string::npos) << m.body;
 }
 
 }  // namespace
