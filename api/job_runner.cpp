@@ -9,13 +9,15 @@ namespace {
 
 class DbJobContext final : public JobContext {
  public:
-  DbJobContext(ServiceContext& svc, std::int64_t id) : svc_(svc), id_(id) {}
+  DbJobContext(ServiceContext& svc, std::int64_t id, const ProgressObserver& observer)
+      : svc_(svc), id_(id), observer_(observer) {}
   void progress(double fraction, const std::string& message) override {
     const bool cancel = svc_.db->with([&](storage::Database& db) {
       storage::JobStore jobs(db);
       jobs.setProgress(id_, fraction, message);
       return jobs.cancelRequested(id_);
     });
+    if (observer_) observer_(fraction, message);
     if (cancel) throw Error(ErrorCode::kCancelled, "cancelled by request");
   }
   ServiceContext& service() override { return svc_; }
@@ -23,11 +25,13 @@ class DbJobContext final : public JobContext {
  private:
   ServiceContext& svc_;
   std::int64_t id_;
+  const ProgressObserver& observer_;
 };
 
 }  // namespace
 
-void runClaimedJob(ServiceContext& svc, const JobRegistry& registry, const storage::JobRecord& job) {
+void runClaimedJob(ServiceContext& svc, const JobRegistry& registry, const storage::JobRecord& job,
+                   const ProgressObserver& observer) {
   auto finish = [&](storage::JobStatus st, const std::string& msg, const std::optional<std::string>& result) {
     try {
       svc.db->with([&](storage::Database& db) { storage::JobStore(db).finish(job.id, st, msg, result); });
@@ -43,7 +47,7 @@ void runClaimedJob(ServiceContext& svc, const JobRegistry& registry, const stora
   }
   try {
     const nlohmann::json params = nlohmann::json::parse(job.params);
-    DbJobContext ctx(svc, job.id);
+    DbJobContext ctx(svc, job.id, observer);
     const nlohmann::json result = (*exec)(params, ctx);
     finish(storage::JobStatus::kSucceeded, "done", result.dump());
   } catch (const Error& e) {

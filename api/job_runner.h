@@ -41,7 +41,10 @@ class JobRegistry {
 };
 
 // Runs one claimed job to completion: calls the executor, stores the result
-// or the error, honours cancellation. Never throws.
-void runClaimedJob(ServiceContext& svc, const JobRegistry& registry, const storage::JobRecord& job);
+// or the error, honours cancellation. Never throws. `observer`, when given,
+// sees every progress report after it is stored (a CLI's terminal line).
+using ProgressObserver = std::function<void(double fraction, const std::string& message)>;
+void runClaimedJob(ServiceContext& svc, const JobRegistry& registry, const storage::JobRecord& job,
+                   const ProgressObserver& observer = {});
 
 }  // namespace ogns::api

@@ -4,23 +4,13 @@
 #include <cstdio>
 
 #include "core/error.h"
+#include "ingest/rinex_header_line.h"
 
 namespace ogns::ingest {
 namespace {
 
-// Header line: 60 columns of content, the label as A20 in columns 61-80
-// (RINEX 3.05 Sec. 5 and its header tables), blank-padded to 80 columns.
-std::string headerLine(std::string body, const char* label) {
-  body.resize(60, ' ');
-  std::string l(label);
-  l.resize(20, ' ');
-  return body + l + '\n';
-}
-
-std::string pad(std::string s, std::size_t w) {
-  s.resize(w, ' ');
-  return s;
-}
+using rinex::headerLine;
+using rinex::pad;
 
 void d19(std::string& s, double v) {
   char buf[32];

@@ -46,30 +46,6 @@ struct ReprocessFlags {
 };
 
 
-// Progress on the terminal (stderr) and into the job row (so the API sees it).
-class CliJobContext final : public api::JobContext {
- public:
-  CliJobContext(api::ServiceContext& svc, std::int64_t id, bool tty) : svc_(svc), id_(id), tty_(tty) {}
-  void progress(double fraction, const std::string& message) override {
-    const bool cancel = svc_.db->with([&](storage::Database& db) {
-      storage::JobStore jobs(db);
-      jobs.setProgress(id_, fraction, message);
-      return jobs.cancelRequested(id_);
-    });
-    if (tty_) {
-      std::fprintf(stderr, "\r\033[K[%3.0f%%] %s", 100.0 * fraction, message.substr(0, 100).c_str());
-      std::fflush(stderr);
-    }
-    if (cancel) throw Error(ErrorCode::kCancelled, "cancelled by request (POST /v1/jobs/" + std::to_string(id_) + "/cancel)");
-  }
-  api::ServiceContext& service() override { return svc_; }
-
- private:
-  api::ServiceContext& svc_;
-  std::int64_t id_;
-  bool tty_;
-};
-
 void printResult(const storage::JobRecord& job, bool json) {
   if (json) {
     nlohmann::json j = {{"job_id", job.id}, {"status", storage::jobStatusName(job.status)},
@@ -156,23 +132,17 @@ void runReprocessCommand(const ReprocessFlags& f) {
   }
   auto claimed = svc.db->with([&](storage::Database& db) { return storage::JobStore(db).claim(queued.id); });
   if (claimed) {
-    // Run here, with our own progress context (terminal + job row).
+    // Run here, as a daemon's worker would (progress into the job row, so
+    // the API sees it), echoing the progress on the terminal.
     const bool tty = isatty(STDERR_FILENO) != 0;
-    CliJobContext ctx(svc, queued.id, tty);
-    try {
-      const nlohmann::json result = api::executeReprocessJob(nlohmann::json::parse(claimed->params), ctx);
-      if (tty) std::fprintf(stderr, "\r\033[K");
-      svc.db->with([&](storage::Database& db) {
-        storage::JobStore(db).finish(queued.id, storage::JobStatus::kSucceeded, "done", result.dump());
-      });
-    } catch (const Error& e) {
-      if (tty) std::fprintf(stderr, "\r\033[K");
-      const auto st = e.code() == ErrorCode::kCancelled ? storage::JobStatus::kCancelled : storage::JobStatus::kFailed;
-      svc.db->with([&](storage::Database& db) {
-        storage::JobStore(db).finish(queued.id, st, std::string(errorCodeName(e.code())) + ": " + e.what(), std::nullopt);
-      });
-      throw;
-    }
+    api::JobRegistry registry;
+    registry.add("reprocess", &api::executeReprocessJob);
+    api::runClaimedJob(svc, registry, *claimed, [tty](double fraction, const std::string& message) {
+      if (!tty) return;
+      std::fprintf(stderr, "\r\033[K[%3.0f%%] %s", 100.0 * fraction, message.substr(0, 100).c_str());
+      std::fflush(stderr);
+    });
+    if (tty) std::fprintf(stderr, "\r\033[K");
   } else {
     std::fprintf(stderr, "job %lld was taken by a running daemon's worker; waiting for it\n",
                  static_cast<long long>(queued.id));

@@ -26,6 +26,7 @@
 #include "core/error.h"
 #include "core/time/instant.h"
 #include "server/command_registry.h"
+#include "tests/support/cli_run.h"
 #include "tests/support/test_data.h"
 
 namespace ogns::server {
@@ -33,23 +34,8 @@ namespace {
 
 const char* kCatalog = "/usr/share/rtklib/TLE_20201201txt.txt";
 
-void run(std::vector<std::string> args) {
-  CLI::App app{"ogns"};
-  app.require_subcommand(1);
-  for (const auto& spec : commandSpecs())
-    if (spec.name == args.front()) spec.setup(app);
-  args.insert(args.begin(), "ogns");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  app.parse(static_cast<int>(argv.size()), argv.data());
-}
-
-std::string slurp(const std::string& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using test::runOgns;
+using test::slurp;
 
 std::string shell(const std::string& cmd) {
   std::string out;
@@ -98,7 +84,7 @@ TEST(CmdFlybysSkyfieldRef, SamePassesAsSkyfieldFindEvents) {
     sky[n.get<long long>()];
     mine[n.get<long long>()];
   }
-  run(args);
+  runOgns(args);
 
   // Skyfield events -> passes (a set without a rise / a rise without a set is cut by the day).
   {
@@ -166,24 +152,24 @@ TEST(CmdFlybysIntegration, CsvJsonAndOperatorErrors) {
   const std::string dir = ::testing::TempDir();
   const std::string orbit = test::sharedData("grace-a-2007-080/GRAA_07_080.sp3.gz");
   const std::string targets = test::testData("targets/cities23.csv");
-  run({"flybys", "--orbit", orbit, "--targets", targets, "--start", "2007-03-21T00:00:00 GPST", "--days", "1", "--mask",
+  runOgns({"flybys", "--orbit", orbit, "--targets", targets, "--start", "2007-03-21T00:00:00 GPST", "--days", "1", "--mask",
        "30", "--json", "-o", dir + "p.json"});
   const auto j = nlohmann::json::parse(slurp(dir + "p.json"));
   ASSERT_EQ(j["satellites"].size(), 1u);
   EXPECT_EQ(j["satellites"][0]["passes"].size(), 31u);  // tests/core/flyby/truth_passes_test.cpp
   // The thesis predictor on the same orbit: fewer passes (start-up), never more than the exact ones.
-  run({"flybys", "--orbit", orbit, "--targets", targets, "--start", "2007-03-21T00:00:00 GPST", "--days", "1", "--mask",
+  runOgns({"flybys", "--orbit", orbit, "--targets", targets, "--start", "2007-03-21T00:00:00 GPST", "--days", "1", "--mask",
        "30", "--predictor", "thesis-spherical", "--json", "-o", dir + "t.json"});
   const auto t = nlohmann::json::parse(slurp(dir + "t.json"));
   EXPECT_LE(t["satellites"][0]["passes"].size(), 31u);
   EXPECT_GT(t["satellites"][0]["passes"].size(), 20u);
   // Errors an operator can act on.
-  EXPECT_THROW(run({"flybys", "--targets", targets, "--start", "2007-03-21T00:00:00Z", "--days", "1"}), Error);
-  EXPECT_THROW(run({"flybys", "--orbit", orbit, "--start", "2007-03-21T00:00:00Z", "--days", "1"}), Error);
-  EXPECT_THROW(run({"flybys", "--orbit", orbit, "--targets", targets, "--start", "yesterday", "--days", "1"}), Error);
-  EXPECT_THROW(run({"flybys", "--orbit", orbit, "--targets", targets, "--start", "2007-03-21T00:00:00Z"}), Error);
+  EXPECT_THROW(runOgns({"flybys", "--targets", targets, "--start", "2007-03-21T00:00:00Z", "--days", "1"}), Error);
+  EXPECT_THROW(runOgns({"flybys", "--orbit", orbit, "--start", "2007-03-21T00:00:00Z", "--days", "1"}), Error);
+  EXPECT_THROW(runOgns({"flybys", "--orbit", orbit, "--targets", targets, "--start", "yesterday", "--days", "1"}), Error);
+  EXPECT_THROW(runOgns({"flybys", "--orbit", orbit, "--targets", targets, "--start", "2007-03-21T00:00:00Z"}), Error);
   try {
-    run({"flybys", "--orbit", orbit, "--target", "Halifax", "--start", "2007-03-21T00:00:00Z", "--days", "1"});
+    runOgns({"flybys", "--orbit", orbit, "--target", "Halifax", "--start", "2007-03-21T00:00:00Z", "--days", "1"});
     ADD_FAILURE();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("Name:lat,lon"), std::string::npos) << e.what();

@@ -36,6 +36,7 @@
 #include "server/cmd_rdekf_inputs.h"
 #include "server/command_registry.h"
 #include "tests/core/flyby/grace_truth.h"
+#include "tests/support/cli_run.h"
 #include "tests/support/test_data.h"
 
 namespace ogns::server {
@@ -43,23 +44,8 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-void run(std::vector<std::string> args) {
-  CLI::App app{"ogns"};
-  app.require_subcommand(1);
-  for (const auto& spec : commandSpecs())
-    if (spec.name == args.front()) spec.setup(app);
-  args.insert(args.begin(), "ogns");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  app.parse(static_cast<int>(argv.size()), argv.data());
-}
-
-std::string slurp(const std::string& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using test::runOgns;
+using test::slurp;
 
 #define REQUIRE_GRACE_A()                                  \
   OGNS_REQUIRE_SHARED("grace-a-2007-080/graa0800.07o.gz"); \
@@ -79,7 +65,7 @@ TEST(OgnsSimRef, GraceADayRdekfFineNavigatorCoversEveryFlyby) {
   const std::string dir = test::sharedData("grace-a-2007-080/");
   const std::string tmp = ::testing::TempDir();
   const std::string out = tmp + "/ogns_sim.json", tle = tmp + "/ogns_sim_coarse.tle";
-  run({"ogns-sim", "--obs", dir + "graa0800.07o.gz", "--nav", dir + "brdc0800.07n.gz", "--truth",
+  runOgns({"ogns-sim", "--obs", dir + "graa0800.07o.gz", "--nav", dir + "brdc0800.07n.gz", "--truth",
        dir + "GRAA_07_080.sp3.gz", "--targets", test::testData("targets/cities23.csv"), "--mask", "0", "--mask", "30",
        "--flybys", "--json", "-q", "--write-tle", tle, "-o", out});
   const nlohmann::json j = nlohmann::json::parse(slurp(out));
@@ -141,7 +127,7 @@ TEST(OgnsSimRef, GraceADayRdekfFineNavigatorCoversEveryFlyby) {
   // covered, RMSE <= 10 m, single-target duty cycle <= 1.5 %.
   {
     const std::string out30 = tmp + "/ogns_sim_30.json";
-    run({"ogns-sim", "--obs", dir + "graa0800.07o.gz", "--nav", dir + "brdc0800.07n.gz", "--truth",
+    runOgns({"ogns-sim", "--obs", dir + "graa0800.07o.gz", "--nav", dir + "brdc0800.07n.gz", "--truth",
          dir + "GRAA_07_080.sp3.gz", "--targets", test::testData("targets/cities23.csv"), "--mask", "30", "--buffer",
          "30", "--runs", "single", "--flybys", "--json", "-q", "-o", out30});
     const nlohmann::json j30 = nlohmann::json::parse(slurp(out30));
@@ -254,10 +240,10 @@ TEST(OgnsSimRef, ExactPredictorOnTheRdekfProductMatchesTheTruthWithinOneSecond) 
 }
 
 TEST(OgnsSim, OperatorErrors) {
-  EXPECT_THROW(run({"ogns-sim", "--truth", "x.sp3", "--target", "A:1,2", "-q"}), Error);  // no --obs
-  EXPECT_THROW(run({"ogns-sim", "--obs", "x.o", "--truth", "x.sp3", "--target", "A:1,2", "--runs", "some", "-q"}),
+  EXPECT_THROW(runOgns({"ogns-sim", "--truth", "x.sp3", "--target", "A:1,2", "-q"}), Error);  // no --obs
+  EXPECT_THROW(runOgns({"ogns-sim", "--obs", "x.o", "--truth", "x.sp3", "--target", "A:1,2", "--runs", "some", "-q"}),
                Error);
-  EXPECT_THROW(run({"ogns-sim", "--obs", "x.o", "--truth", "x.sp3", "--predictor", "magic", "--target", "A:1,2", "-q"}),
+  EXPECT_THROW(runOgns({"ogns-sim", "--obs", "x.o", "--truth", "x.sp3", "--predictor", "magic", "--target", "A:1,2", "-q"}),
                Error);
 }
 

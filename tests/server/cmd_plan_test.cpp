@@ -19,28 +19,14 @@
 #include "core/time/instant.h"
 #include "ingest/tle.h"
 #include "server/command_registry.h"
+#include "tests/support/cli_run.h"
 #include "tests/support/test_data.h"
 
 namespace ogns::server {
 namespace {
 
-void run(std::vector<std::string> args) {
-  CLI::App app{"ogns"};
-  app.require_subcommand(1);
-  for (const auto& spec : commandSpecs())
-    if (spec.name == args.front()) spec.setup(app);
-  args.insert(args.begin(), "ogns");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  app.parse(static_cast<int>(argv.size()), argv.data());
-}
-
-std::string slurp(const std::string& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using test::runOgns;
+using test::slurp;
 
 Instant iso(const nlohmann::json& v) { return Instant::parseIso8601(v.get<std::string>()); }
 
@@ -49,7 +35,7 @@ TEST(CmdPlanIntegration, SevenDayScheduleIsConsistent) {
   OGNS_REQUIRE_FILE(catalog, "rtklib");
   const std::string dir = ::testing::TempDir();
   const std::string targets = test::testData("targets/cities23.csv");
-  run({"plan", "--tle", catalog, "--norad", "43476", "--targets", targets, "--start", "2020-12-01T00:00:00Z", "--days",
+  runOgns({"plan", "--tle", catalog, "--norad", "43476", "--targets", targets, "--start", "2020-12-01T00:00:00Z", "--days",
        "7", "--mask", "30", "--json", "-o", dir + "plan.json"});
   const auto j = nlohmann::json::parse(slurp(dir + "plan.json"));
   const double buffer = j["parameters"]["buffer_s"], ttff = j["parameters"]["ttff_s"];
@@ -80,7 +66,7 @@ TEST(CmdPlanIntegration, SevenDayScheduleIsConsistent) {
   EXPECT_EQ(j["commands"].size(), 4 * ws.size());
   EXPECT_NE(j["ephemeris_source"].get<std::string>().find("43476"), std::string::npos);
   // The command list as CSV.
-  run({"plan", "--tle", catalog, "--norad", "43476", "--targets", targets, "--start", "2020-12-01T00:00:00Z", "--days",
+  runOgns({"plan", "--tle", catalog, "--norad", "43476", "--targets", targets, "--start", "2020-12-01T00:00:00Z", "--days",
        "7", "--mask", "30", "--csv", "-o", dir + "plan.csv"});
   std::istringstream csv(slurp(dir + "plan.csv"));
   std::string line;
@@ -89,14 +75,14 @@ TEST(CmdPlanIntegration, SevenDayScheduleIsConsistent) {
     if (!line.empty() && line[0] != '#' && line.rfind("t_utc", 0) != 0) ++rows;
   EXPECT_EQ(rows, 4 * ws.size());
   // A file with many satellites needs --norad.
-  EXPECT_THROW(run({"plan", "--tle", catalog, "--targets", targets}), Error);
+  EXPECT_THROW(runOgns({"plan", "--tle", catalog, "--targets", targets}), Error);
 }
 
 TEST(CmdTleFitIntegration, TleAndOmmFromTheTruthOrbit) {
   OGNS_REQUIRE_SHARED("grace-a-2007-080/GRAA_07_080.sp3.gz");
   const std::string dir = ::testing::TempDir();
   const std::string orbit = test::sharedData("grace-a-2007-080/GRAA_07_080.sp3.gz");
-  run({"tle-fit", "--orbit", orbit, "--from", "2007-03-21T00:00:00 GPST", "--to", "2007-03-21T03:00:00 GPST", "--norad",
+  runOgns({"tle-fit", "--orbit", orbit, "--from", "2007-03-21T00:00:00 GPST", "--to", "2007-03-21T03:00:00 GPST", "--norad",
        "27391", "--name", "GRACE-A", "--designator", "02012A", "-q", "-o", dir + "g.tle"});
   const auto recs = ingest::readTleFile(dir + "g.tle");
   ASSERT_EQ(recs.size(), 1u);
@@ -105,7 +91,7 @@ TEST(CmdTleFitIntegration, TleAndOmmFromTheTruthOrbit) {
   EXPECT_NEAR(recs[0].elements.inclination_deg, 89.0, 0.1);
   EXPECT_EQ(recs[0].elements.bstar_per_earth_radius, 0.0);  // 3 h arc: B* not fitted (auto)
   // JSON report; Alpha-5 above 99999.
-  run({"tle-fit", "--orbit", orbit, "--from", "2007-03-21T00:00:00 GPST", "--to", "2007-03-21T03:00:00 GPST", "--norad",
+  runOgns({"tle-fit", "--orbit", orbit, "--from", "2007-03-21T00:00:00 GPST", "--to", "2007-03-21T03:00:00 GPST", "--norad",
        "270391", "--json", "-q", "-o", dir + "g2.tle"});
   // -o takes the element set; the report went to stdout. Read the TLE back.
   const auto recs2 = ingest::readTleFile(dir + "g2.tle");
@@ -113,15 +99,15 @@ TEST(CmdTleFitIntegration, TleAndOmmFromTheTruthOrbit) {
   EXPECT_EQ(recs2[0].elements.catalog_number, 270391);
   EXPECT_EQ(recs2[0].line1.substr(2, 5), "T0391");
   // OMM KVN output.
-  run({"tle-fit", "--orbit", orbit, "--norad", "27391", "--format", "omm-kvn", "-q", "-o", dir + "g.kvn"});
+  runOgns({"tle-fit", "--orbit", orbit, "--norad", "27391", "--format", "omm-kvn", "-q", "-o", dir + "g.kvn"});
   const std::string kvn = slurp(dir + "g.kvn");
   EXPECT_NE(kvn.find("MEAN_ELEMENT_THEORY = SGP4"), std::string::npos);
   EXPECT_NE(kvn.find("NORAD_CAT_ID        = 27391"), std::string::npos);
   // Operator errors.
-  EXPECT_THROW(run({"tle-fit", "--norad", "1"}), Error);
-  EXPECT_THROW(run({"tle-fit", "--orbit", orbit, "--from", "2008-01-01T00:00:00Z"}), Error);
-  EXPECT_THROW(run({"tle-fit", "--orbit", orbit, "--bstar", "lots"}), Error);
-  EXPECT_THROW(run({"tle-fit", "--orbit", orbit, "--format", "xml"}), Error);
+  EXPECT_THROW(runOgns({"tle-fit", "--norad", "1"}), Error);
+  EXPECT_THROW(runOgns({"tle-fit", "--orbit", orbit, "--from", "2008-01-01T00:00:00Z"}), Error);
+  EXPECT_THROW(runOgns({"tle-fit", "--orbit", orbit, "--bstar", "lots"}), Error);
+  EXPECT_THROW(runOgns({"tle-fit", "--orbit", orbit, "--format", "xml"}), Error);
 }
 
 }  // namespace

@@ -13,33 +13,19 @@
 #include "core/sgp4/sgp4.h"
 #include "ingest/tle.h"
 #include "server/command_registry.h"
+#include "tests/support/cli_run.h"
 #include "tests/support/test_data.h"
 
 namespace ogns::server {
 namespace {
 
-void run(std::vector<std::string> args) {
-  CLI::App app{"ogns"};
-  app.require_subcommand(1);
-  for (const auto& spec : commandSpecs())
-    if (spec.name == "sgp4") spec.setup(app);
-  args.insert(args.begin(), "ogns");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  app.parse(static_cast<int>(argv.size()), argv.data());
-}
-
-std::string slurp(const std::string& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+using test::runOgns;
+using test::slurp;
 
 TEST(CmdSgp4Integration, VerifyPassesOnValladosSet) {
   OGNS_REQUIRE_FILE("/usr/lib/python3/dist-packages/sgp4/SGP4-VER.TLE", "python3-sgp4");
   const std::string out = ::testing::TempDir() + "verify.json";
-  run({"sgp4", "--verify", "--json", "-o", out});
+  runOgns({"sgp4", "--verify", "--json", "-o", out});
   const auto j = nlohmann::json::parse(slurp(out));
   EXPECT_TRUE(j["passed"].get<bool>());
   EXPECT_EQ(j["states"].get<int>(), 666);
@@ -49,7 +35,7 @@ TEST(CmdSgp4Integration, VerifyPassesOnValladosSet) {
 
 TEST(CmdSgp4Integration, CsvRowsAreTheLibraryStates) {
   const std::string in = test::testData("tle/iss_3le.txt"), out = ::testing::TempDir() + "iss.csv";
-  run({"sgp4", in, "--start", "2020-12-01T13:09:00Z", "--stop", "2020-12-01T14:09:00Z", "--step", "600", "-q", "-o", out});
+  runOgns({"sgp4", in, "--start", "2020-12-01T13:09:00Z", "--stop", "2020-12-01T14:09:00Z", "--step", "600", "-q", "-o", out});
   std::istringstream csv(slurp(out));
   std::string header, row;
   std::getline(csv, header);
@@ -74,7 +60,7 @@ TEST(CmdSgp4Integration, CsvRowsAreTheLibraryStates) {
 
 TEST(CmdSgp4Integration, ItrfJsonSaysThereIsNoEop) {
   const std::string out = ::testing::TempDir() + "iss.json";
-  run({"sgp4", test::testData("omm/iss.kvn"), "--start", "2020-12-01T13:09:00Z", "--stop", "2020-12-01T13:10:00Z", "--frame",
+  runOgns({"sgp4", test::testData("omm/iss.kvn"), "--start", "2020-12-01T13:09:00Z", "--stop", "2020-12-01T13:10:00Z", "--frame",
        "itrf", "--json", "-q", "-o", out});
   const auto j = nlohmann::json::parse(slurp(out));
   EXPECT_EQ(j["frame"], "ITRF");
@@ -85,22 +71,22 @@ TEST(CmdSgp4Integration, ItrfJsonSaysThereIsNoEop) {
 
 TEST(CmdSgp4Integration, ExportAndOperatorErrors) {
   const std::string out = ::testing::TempDir() + "iss.xml";
-  run({"sgp4", test::testData("tle/iss_3le.txt"), "--export", "omm-xml", "-o", out});
+  runOgns({"sgp4", test::testData("tle/iss_3le.txt"), "--export", "omm-xml", "-o", out});
   EXPECT_NE(slurp(out).find("<NORAD_CAT_ID>25544</NORAD_CAT_ID>"), std::string::npos);
   try {
-    run({"sgp4", test::testData("omm/iss.kvn"), "--export", "tle", "-o", ::testing::TempDir() + "x.tle"});
+    runOgns({"sgp4", test::testData("omm/iss.kvn"), "--export", "tle", "-o", ::testing::TempDir() + "x.tle"});
     FAIL() << "a 9-digit id must not become a TLE";
   } catch (const Error& e) {
     EXPECT_EQ(e.context().field, "catalog_number");
   }
   try {
-    run({"sgp4", test::testData("tle/iss_3le.txt")});
+    runOgns({"sgp4", test::testData("tle/iss_3le.txt")});
     FAIL();
   } catch (const Error& e) {
     EXPECT_EQ(e.code(), ErrorCode::kInvalidArgument);
     EXPECT_NE(e.message().find("--start"), std::string::npos);
   }
-  EXPECT_THROW(run({"sgp4", test::testData("tle/malformed/bad_checksum.tle"), "--start", "2020-12-01T00:00:00Z", "--stop",
+  EXPECT_THROW(runOgns({"sgp4", test::testData("tle/malformed/bad_checksum.tle"), "--start", "2020-12-01T00:00:00Z", "--stop",
                     "2020-12-01T01:00:00Z"}),
                Error);
 }
