@@ -5,6 +5,7 @@
 
 #include "core/attitude/complementary_filter.h"
 #include "core/attitude/earth_shadow.h"
+#include "core/attitude/environment.h"
 #include "core/attitude/equest.h"
 #include "core/attitude/gt1_ekf.h"
 #include "core/attitude/mekf.h"
@@ -70,21 +71,35 @@ OrbitStateGcrs itrfToGcrs(const Instant& t, const StateItrf& s, const EarthOrien
   return out;
 }
 
-ReferenceVectors referenceVectorsAt(const Instant& t, const StateItrf& s_itrf, const AttitudeEnvironment& env) {
-  if (env.igrf == nullptr) throw Error(ErrorCode::kInvalidArgument, "attitude environment without an IGRF model", {.field = "igrf"});
-  const EarthOrientation eop = env.eop.at(t);
-  const Eigen::Matrix3d m_NT = itrfToGcrsMatrix(t, eop);  // ITRF -> GCRS
+namespace {
+
+// m_NT: ITRF -> GCRS at t; r_sun_N: geocentric Sun, GCRS [m].
+ReferenceVectors referenceVectorsWith(const Instant& t, const StateItrf& s_itrf, const AttitudeEnvironment& env,
+                                      const Eigen::Matrix3d& m_NT, const Eigen::Vector3d& r_sun_N) {
   ReferenceVectors r;
   r.t = t;
   r.r_N = m_NT * s_itrf.r_m;
   r.v_N = m_NT * (s_itrf.v_mps + Eigen::Vector3d(0.0, 0.0, kOmegaEarth).cross(s_itrf.r_m));
   r.B_N = m_NT * env.igrf->fieldItrf(s_itrf.r_m, t, env.igrf_degree);
-  const Eigen::Vector3d r_sun_N = sunPositionGcrsPrecise(t);
   const Eigen::Vector3d d = r_sun_N - r.r_N;
   r.sun_distance_m = d.norm();
   r.s_sun_N = d / r.sun_distance_m;
   r.sunlit_fraction = sunlitFraction(r.r_N, r_sun_N);
   return r;
+}
+
+}  // namespace
+
+ReferenceVectors referenceVectorsAt(const Instant& t, const StateItrf& s_itrf, const AttitudeEnvironment& env) {
+  if (env.igrf == nullptr) throw Error(ErrorCode::kInvalidArgument, "attitude environment without an IGRF model", {.field = "igrf"});
+  return referenceVectorsWith(t, s_itrf, env, itrfToGcrsMatrix(t, env.eop.at(t)), sunPositionGcrsPrecise(t));
+}
+
+ReferenceVectors referenceVectorsAt(const Instant& t, const StateItrf& s_itrf, const AttitudeEnvironment& env,
+                                    EnvironmentKnots& knots) {
+  if (env.igrf == nullptr) throw Error(ErrorCode::kInvalidArgument, "attitude environment without an IGRF model", {.field = "igrf"});
+  const EnvironmentKnots::At k = knots.at(t);
+  return referenceVectorsWith(t, s_itrf, env, gcrsToItrfMatrix(t, env.eop.at(t), k.q_cirs_gcrs).transpose(), k.sun_N);
 }
 
 namespace {
@@ -293,6 +308,10 @@ AttitudeJobResult runAttitudeJob(const AttitudeJobInput& input, const ItrfEpheme
   out.refs.reserve(idx.size());
   std::vector<TelemetrySample> samples;
   samples.reserve(idx.size());
+  // The held-Q path (environment.h): the precession-nutation matrix and the
+  // Sun at 10-minute knots, Earth rotation, polar motion, IGRF and shadow per
+  // sample (< 1e-8 rad from the per-sample ERFA path; ~20x faster).
+  EnvironmentKnots knots(input.samples[idx.front()].t);
   for (std::size_t k = 0; k < idx.size(); ++k) {
     const TelemetrySample& s = input.samples[idx[k]];
     if (s.t < orbit.begin() || s.t > orbit.end()) {
@@ -301,7 +320,7 @@ AttitudeJobResult runAttitudeJob(const AttitudeJobInput& input, const ItrfEpheme
                       ") does not cover the telemetry sample at " + s.t.toIso8601(3),
                   {.field = "orbit", .expected = "an orbit covering the telemetry span", .got = s.t.toIso8601(3)});
     }
-    const ReferenceVectors r = referenceVectorsAt(s.t, orbit.stateAt(s.t), env);
+    const ReferenceVectors r = referenceVectorsAt(s.t, orbit.stateAt(s.t), env, knots);
     if (r.sunlit_fraction > 0.5) {
       ++sum.sunlit;
       if (!sum.first_sunlight) sum.first_sunlight = s.t;

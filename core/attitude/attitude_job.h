@@ -3,7 +3,7 @@
 // benchmarks (no files): telemetry samples + the sensor layout + an orbit +
 // the environment models in, one attitude state per sample and a summary out.
 //
-//   1. reference vectors per sample (referenceVectorsAt): position from the
+//   1. reference vectors per sample (referenceVectorsAt, held-Q path): position from the
 //      orbit source (ITRF, ogns's own OD product, an SP3/GNV1B or SGP4),
 //      rotated to GCRS with the IAU 2006/2000A matrix (core/frames/gcrs.h);
 //      IGRF-14 field at the ITRF position rotated to GCRS; ERFA Sun; conical
@@ -39,6 +39,7 @@
 namespace ogns::attitude {
 
 class IgrfModel;
+class EnvironmentKnots;
 
 enum class AttitudeMethod { kTriad, kQMethod, kQuest, kSvd, kFoam, kEquest, kEcf, kEkf, kMekf, kMekfSmoother };
 
@@ -73,6 +74,11 @@ OrbitStateGcrs itrfToGcrs(const Instant& t, const StateItrf& s, const EarthOrien
 // shadow (see the file comment). Throws what the models throw (IGRF outside
 // its years: Error(kOutOfRange)).
 ReferenceVectors referenceVectorsAt(const Instant& t, const StateItrf& s_itrf, const AttitudeEnvironment& env);
+// The same on the held-Q path (environment.h EnvironmentKnots: Q and the Sun
+// from knots every 10 min; within 1e-8 rad of the exact path), as the job
+// computes them.
+ReferenceVectors referenceVectorsAt(const Instant& t, const StateItrf& s_itrf, const AttitudeEnvironment& env,
+                                    EnvironmentKnots& knots);
 
 struct AttitudeJobInput {
   std::vector<TelemetrySample> samples;  // strictly increasing times

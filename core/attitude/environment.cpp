@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 
 #include "core/attitude/earth_shadow.h"
 #include "core/attitude/sun_direction.h"
@@ -45,32 +44,30 @@ std::vector<ReferenceVectors> referenceVectorsAlong(const std::vector<Instant>& 
   std::vector<ReferenceVectors> out;
   out.reserve(t.size());
   if (t.empty()) return out;
-  const Instant origin = *std::min_element(t.begin(), t.end());
-  // Knot k sits at origin + k * kEnvironmentKnotSeconds; evaluated on demand.
-  struct Knot {
-    Eigen::Matrix3d q;
-    Eigen::Vector3d sun;
-  };
-  std::map<long, Knot> knots;
-  auto knot = [&](long k) -> const Knot& {
-    auto it = knots.find(k);
-    if (it == knots.end()) {
-      const Instant tk = origin + Duration::seconds(static_cast<double>(k) * kEnvironmentKnotSeconds);
-      it = knots.emplace(k, Knot{celestialToIntermediateMatrix(tk), sunPositionGcrsPrecise(tk)}).first;
-    }
-    return it->second;
-  };
+  EnvironmentKnots knots(*std::min_element(t.begin(), t.end()));
   for (std::size_t i = 0; i < t.size(); ++i) {
-    const double x = (t[i] - origin).toSeconds() / kEnvironmentKnotSeconds;
-    const long k0 = static_cast<long>(std::floor(x));
-    const double f = x - static_cast<double>(k0);
-    const Knot& a = knot(k0);
-    const Knot& b = knot(k0 + 1);
-    const Eigen::Matrix3d& q = f < 0.5 ? a.q : b.q;
-    const Eigen::Vector3d sun = (1.0 - f) * a.sun + f * b.sun;
-    out.push_back(assemble(t[i], r_N[i], v_N[i], gcrsToItrfMatrix(t[i], eop, q), sun, igrf));
+    const EnvironmentKnots::At k = knots.at(t[i]);
+    out.push_back(assemble(t[i], r_N[i], v_N[i], gcrsToItrfMatrix(t[i], eop, k.q_cirs_gcrs), k.sun_N, igrf));
   }
   return out;
+}
+
+const EnvironmentKnots::Knot& EnvironmentKnots::knot(long k) {
+  for (auto it = knots_.rbegin(); it != knots_.rend(); ++it) {
+    if (it->first == k) return it->second;
+  }
+  const Instant tk = origin_ + Duration::seconds(static_cast<double>(k) * kEnvironmentKnotSeconds);
+  knots_.emplace_back(k, Knot{celestialToIntermediateMatrix(tk), sunPositionGcrsPrecise(tk)});
+  return knots_.back().second;
+}
+
+EnvironmentKnots::At EnvironmentKnots::at(const Instant& t) {
+  const double x = (t - origin_).toSeconds() / kEnvironmentKnotSeconds;
+  const long k0 = static_cast<long>(std::floor(x));
+  const double f = x - static_cast<double>(k0);
+  const Knot a = knot(k0);  // copies: knot() may grow the vector
+  const Knot& b = knot(k0 + 1);
+  return At{f < 0.5 ? a.q : b.q, (1.0 - f) * a.sun + f * b.sun};
 }
 
 }  // namespace ogns::attitude

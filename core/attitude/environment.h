@@ -18,6 +18,7 @@
 // EOP: one EarthOrientation for the whole call (UT1-UTC drifts by ~1 ms/day:
 //   7e-8 rad of Earth rotation).
 
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -30,6 +31,30 @@
 namespace ogns::attitude {
 
 inline constexpr double kEnvironmentKnotSeconds = 600.0;
+
+// The held-Q path's knots: Q (GCRS -> CIRS, gcrs.h celestialToIntermediateMatrix)
+// and the geocentric Sun (GCRS, sunPositionGcrsPrecise) at origin + k *
+// kEnvironmentKnotSeconds, each evaluated once on first use. For t: Q of the
+// nearest knot, the Sun interpolated linearly between the two knots around t.
+// Used by referenceVectorsAlong and the attitude job (attitude_job.h).
+class EnvironmentKnots {
+ public:
+  explicit EnvironmentKnots(const Instant& origin) : origin_(origin) {}
+  struct At {
+    Eigen::Matrix3d q_cirs_gcrs;  // Q of the nearest knot
+    Eigen::Vector3d sun_N;        // geocentric Sun position, GCRS [m]
+  };
+  At at(const Instant& t);
+
+ private:
+  struct Knot {
+    Eigen::Matrix3d q;
+    Eigen::Vector3d sun;
+  };
+  const Knot& knot(long k);
+  Instant origin_;
+  std::vector<std::pair<long, Knot>> knots_;  // few (one per 10 min), searched from the back
+};
 
 // r_N, v_N: satellite position [m] and velocity [m/s] in GCRS at t.
 ReferenceVectors referenceVectors(const Instant& t, const Eigen::Vector3d& r_N, const Eigen::Vector3d& v_N,

@@ -1,23 +1,30 @@
 #include "core/attitude/filter_initialization.h"
 
 #include <Eigen/LU>
-#include <Eigen/SVD>
+
+#include "core/attitude/wahba.h"
+#include "core/error.h"
 
 namespace ogns::attitude {
 
 std::optional<Quaternion> wahbaSvd(const std::vector<Eigen::Vector3d>& b_B,
                                    const std::vector<Eigen::Vector3d>& r_N,
                                    const std::vector<double>& weights) {
-  Eigen::Matrix3d B = Eigen::Matrix3d::Zero();
+  std::vector<VectorObservation> obs;
   for (std::size_t i = 0; i < b_B.size() && i < r_N.size() && i < weights.size(); ++i) {
-    B += weights[i] * b_B[i].normalized() * r_N[i].normalized().transpose();
+    if (!(b_B[i].norm() > 0.0) || !(r_N[i].norm() > 0.0) || !(weights[i] > 0.0)) continue;
+    obs.push_back({b_B[i], r_N[i], weights[i]});
   }
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(B, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Eigen::Vector3d sv = svd.singularValues();
-  if (!(sv(0) > 0.0) || sv(1) < 1e-6 * sv(0)) return std::nullopt;
-  const Eigen::Matrix3d U = svd.matrixU(), V = svd.matrixV();
-  const Eigen::Vector3d d(1.0, 1.0, U.determinant() * V.determinant());
-  return dcmToQuaternion(U * d.asDiagonal() * V.transpose());
+  if (obs.size() < 2) return std::nullopt;
+  try {
+    const WahbaSolution w = solveSvd(obs);
+    if (w.ref_max_angle_rad < kWahbaStartMinLineAngleRad || w.body_max_angle_rad < kWahbaStartMinLineAngleRad) {
+      return std::nullopt;
+    }
+    return w.q_BN;
+  } catch (const Error&) {
+    return std::nullopt;  // collinear to 1e-10 rad
+  }
 }
 
 std::optional<LsmnSunVector> lsmnSunVector(const std::vector<CoarseSunSensor>& sensors,

@@ -13,11 +13,15 @@
 
 namespace ogns::attitude {
 
-// Weighted Wahba solution by the SVD method (Markley 1988; Markley &
-// Crassidis 2014 Sec. 5.4): dcm_BN = U diag(1, 1, det U det V) V^T with
-// B = sum a_i b_i r_i^T = U S V^T. b_i: unit body vectors, r_i: unit inertial
-// vectors, a_i > 0. Needs two non-collinear pairs; returns nullopt when the
-// second singular value is below 1e-6 of the first (collinear geometry).
+// Weighted Wahba solution by the SVD method (wahba.h solveSvd: Markley 1988;
+// Markley & Crassidis 2014 Sec. 5.4.3) for a filter's start. b_i: body
+// vectors, r_i: inertial vectors (any length > 0), a_i > 0; pairs with a zero
+// vector or weight are left out. Returns nullopt with fewer than two pairs or
+// when the reference or body vectors lie within kWahbaStartMinLineAngleRad of
+// one line. The test is on the geometry, not on the weighted singular values:
+// those also shrink with the weight ratio (a 1 deg field against a 15 deg Sun
+// is a ratio of 225, and a 1e-6 ratio test then calls good geometry collinear).
+inline constexpr double kWahbaStartMinLineAngleRad = 1e-4;
 std::optional<Quaternion> wahbaSvd(const std::vector<Eigen::Vector3d>& b_B,
                                    const std::vector<Eigen::Vector3d>& r_N,
                                    const std::vector<double>& weights);

@@ -153,8 +153,9 @@ class Filter {
   void updateAll(const TelemetrySample& s, const ReferenceVectors& r, MeasurementCounters& c) {
     if (s.B_meas_B && r.B_N.norm() > 0.0) updateMag(*s.B_meas_B, r.B_N, c);
     if (cfg_.css_use == CssUse::kScalarCurrents) {
+      const Eigen::Vector3d s_N = r.s_sun_N.normalized();
       for (std::size_t j = 0; j < s.css.size() && j < cfg_.css.size(); ++j) {
-        if (s.css[j]) updateCss(j, *s.css[j], r, c);
+        if (s.css[j]) updateCss(j, *s.css[j], s_N, r.sunlit_fraction, c);
       }
     } else if (cfg_.css_use == CssUse::kSeed001SunVector && !s.css.empty()) {
       const auto v = seed001SunVector(cfg_.css, s.css);
@@ -217,26 +218,32 @@ class Filter {
     ok ? ++c.mag_used : ++c.mag_rejected;
   }
 
-  void updateCss(std::size_t j, double y, const ReferenceVectors& r, MeasurementCounters& c) {
+  // s_N: unit Sun vector (GCRS), f: sunlit fraction.
+  void updateCss(std::size_t j, double y, const Eigen::Vector3d& s_N, double f, MeasurementCounters& c) {
     const CoarseSunSensor& css = cfg_.css[j];
-    const double f = r.sunlit_fraction;
-    const Eigen::Vector3d s_N = r.s_sun_N.normalized();
     const double cos_in = cos_inside_[j];  // cos(field-of-view half angle - margin)
     const double sc0 = cfg_.estimate_css_scale ? scale_[j] : css.scale;
     // Use only well inside the field of view (predicted and measured) and in full Sun.
-    if (f < cfg_.css_min_sunlit_fraction || css.n_B.dot(dcm(q_) * s_N) <= cos_in || y <= sc0 * f * cos_in) {
+    if (f < cfg_.css_min_sunlit_fraction || y <= sc0 * f * cos_in) {
+      ++c.css_skipped;
+      return;
+    }
+    const Eigen::Vector3d s_B0 = dcm(q_) * s_N;
+    if (css.n_B.dot(s_B0) <= cos_in) {
       ++c.css_skipped;
       return;
     }
     const bool est = cfg_.estimate_css_scale && N > 6;
-    auto measure = [&](const Quaternion& q, const std::array<double, 6>& scale, Eigen::Matrix<double, 1, 1>& nu,
-                       Eigen::Matrix<double, 1, N>& H) {
-      const Eigen::Vector3d s_B = dcm(q) * s_N;
+    auto measure = [&](const Quaternion& q, const std::array<double, 6>& scale, bool at_estimate,
+                       Eigen::Matrix<double, 1, 1>& nu, Jacobian<1>& H) {
+      const Eigen::Vector3d s_B = at_estimate ? s_B0 : Eigen::Vector3d(dcm(q) * s_N);
       const double cosang = css.n_B.dot(s_B);
       const double sc = est ? scale[j] : css.scale;
-      H.setZero();
-      H.template head<3>() = (sc * f) * s_B.cross(css.n_B).transpose();
-      if (est) H(0, 6 + static_cast<int>(j)) = cosang * f;
+      H.att = (sc * f) * s_B.cross(css.n_B).transpose();
+      if (est) {
+        H.extra_col = 6 + static_cast<int>(j);
+        H.extra(0) = cosang * f;
+      }
       nu(0) = y - sc * cosang * f;
     };
     const double sigma = std::max(css.noise_sigma, cfg_.css_sigma_floor);
@@ -252,11 +259,10 @@ class Filter {
   // reject good updates after a large initial error. So the innovation is
   // projected across h and gated with 2 dof.
   bool vectorUpdate(const Eigen::Vector3d& y, const Eigen::Vector3d& r_N, const Eigen::Matrix3d& R) {
-    auto measure = [&](const Quaternion& q, const std::array<double, 6>&, Eigen::Matrix<double, 3, 1>& nu,
-                       Eigen::Matrix<double, 3, N>& H) {
+    auto measure = [&](const Quaternion& q, const std::array<double, 6>&, bool, Eigen::Matrix<double, 3, 1>& nu,
+                       Jacobian<3>& H) {
       const Eigen::Vector3d h = dcm(q) * r_N;
-      H.setZero();
-      H.template leftCols<3>() = -skew(h);
+      H.att = -skew(h);
       const Eigen::Vector3d u = h.normalized();
       nu = (y - h) - u * u.dot(y - h);
     };
@@ -267,18 +273,53 @@ class Filter {
     return cfg_.gating && P_.template topLeftCorner<3, 3>().trace() < sq(cfg_.gate_engage_sigma_rad);
   }
 
+  // H = [att, 0] with at most one more nonzero column (a CSS scale state):
+  // the products below skip the zero columns (the same sums, without the
+  // exact zero terms).
+  template <int M>
+  struct Jacobian {
+    Eigen::Matrix<double, M, 3> att;         // d h / d delta_theta
+    int extra_col = -1;                      // index of the other nonzero column, -1: none
+    Eigen::Matrix<double, M, 1> extra = Eigen::Matrix<double, M, 1>::Zero();
+  };
+
+  // X H^T for an N x N X.
+  template <int M>
+  static Eigen::Matrix<double, N, M> timesHt(const Mat& X, const Jacobian<M>& H) {
+    Eigen::Matrix<double, N, M> out = X.template leftCols<3>() * H.att.transpose();
+    if (H.extra_col >= 0) out += X.col(H.extra_col) * H.extra.transpose();
+    return out;
+  }
+
+  // H Y for an N x K Y.
+  template <int M, int K>
+  static Eigen::Matrix<double, M, K> hTimes(const Jacobian<M>& H, const Eigen::Matrix<double, N, K>& Y) {
+    Eigen::Matrix<double, M, K> out = H.att * Y.template topRows<3>();
+    if (H.extra_col >= 0) out += H.extra * Y.row(H.extra_col);
+    return out;
+  }
+
+  template <int M>
+  static Eigen::Matrix<double, M, M> inverseOf(const Eigen::Matrix<double, M, M>& S) {
+    if constexpr (M == 1) {
+      return Eigen::Matrix<double, 1, 1>(1.0 / S(0, 0));
+    } else {
+      return S.inverse();
+    }
+  }
+
   // Kalman update with the Joseph form, P+ = (I - K H) P (I - K H)^T + K R K^T,
-  // computed as A = P - K (P H^T)^T, P+ = A - (A H^T) K^T + K R K^T (O(N^2 M)).
+  // computed as A = P - K (P H^T)^T, P+ = A + (K R - A H^T) K^T (O(N^2 M)).
   // When the attitude correction exceeds iterate_above_rad the update is
   // iterated (iterated EKF, Bell & Cathey 1993): relinearise at the new
   // estimate, dx_i+1 = K_i (y - h(x_i) + H_i dx_i), until it settles.
   template <int M, class Measure>
   bool update(const Measure& measure, const Eigen::Matrix<double, M, M>& R, double gate) {
     Eigen::Matrix<double, M, 1> nu;
-    Eigen::Matrix<double, M, N> H;
-    measure(q_, scale_, nu, H);
-    Eigen::Matrix<double, N, M> PHt = P_ * H.transpose();
-    Eigen::Matrix<double, M, M> Sinv = (H * PHt + R).inverse();
+    Jacobian<M> H;
+    measure(q_, scale_, true, nu, H);
+    Eigen::Matrix<double, N, M> PHt = timesHt<M>(P_, H);
+    Eigen::Matrix<double, M, M> Sinv = inverseOf<M>(hTimes<M, M>(H, PHt) + R);
     const double d2 = nu.dot(Sinv * nu);
     if (!std::isfinite(d2) || (gateOn() && d2 > gate)) return false;
     Eigen::Matrix<double, N, M> K = PHt * Sinv;
@@ -288,11 +329,11 @@ class Filter {
         const Quaternion qi = applyError(q_, dx.template head<3>());
         std::array<double, 6> si = scale_;
         for (int j = 6; j < N; ++j) si[static_cast<std::size_t>(j - 6)] += dx(j);
-        measure(qi, si, nu, H);
-        PHt = P_ * H.transpose();
-        Sinv = (H * PHt + R).inverse();
+        measure(qi, si, false, nu, H);
+        PHt = timesHt<M>(P_, H);
+        Sinv = inverseOf<M>(hTimes<M, M>(H, PHt) + R);
         K = PHt * Sinv;
-        const Vec dn = K * (nu + H * dx);
+        const Vec dn = K * (nu + hTimes<M, 1>(H, dx));
         const double step = (dn - dx).template head<3>().norm();
         dx = dn;
         if (!(step > 1e-7)) break;
@@ -300,8 +341,8 @@ class Filter {
       if (!dx.allFinite()) return false;
     }
     const Mat A = P_ - K * PHt.transpose();
-    const Eigen::Matrix<double, N, M> AHt = A * H.transpose();
-    P_ = A - AHt * K.transpose() + K * R * K.transpose();
+    const Eigen::Matrix<double, N, M> KRmAHt = K * R - timesHt<M>(A, H);
+    P_ = A + KRmAHt * K.transpose();
     P_ = 0.5 * (P_ + P_.transpose()).eval();
     q_ = applyError(q_, dx.template head<3>());
     e_ += dx.template segment<3>(3);
@@ -321,13 +362,11 @@ class Filter {
 };
 
 template <int N>
-void appendStore(MekfForwardStore& st, const Filter<N>& f, const Eigen::Vector3d& w_hat, double dt) {
-  st.q_post.push_back(f.q());
-  for (int i = 0; i < 3; ++i) st.x_post.push_back(f.e()(i));
-  for (int j = 6; j < N; ++j) st.x_post.push_back(f.scale(static_cast<std::size_t>(j - 6)));
-  st.P_post.insert(st.P_post.end(), f.P().data(), f.P().data() + N * N);
+void appendStore(MekfForwardStore& st, const Filter<N>& f, const Eigen::Vector3d& w_hat) {
+  static constexpr auto kRest = mekfCovarianceRestPairs<N>();
+  for (const auto& [r, c] : kRest) st.P_rest.push_back(f.P()(r, c));
+  for (int j = 6; j < N; ++j) st.scale.push_back(f.scale(static_cast<std::size_t>(j - 6)));
   for (int i = 0; i < 3; ++i) st.omega_hat.push_back(w_hat(i));
-  st.dt.push_back(dt);
 }
 
 template <int N>
@@ -342,11 +381,9 @@ MekfResult run(const std::vector<TelemetrySample>& samples, const std::vector<Re
   st.n = N;
   if (cfg.store_for_smoother) {
     const std::size_t m = samples.size();
-    st.q_post.reserve(m);
-    st.x_post.reserve(m * (N - 3));
-    st.P_post.reserve(m * N * N);
+    st.P_rest.reserve(m * kMekfCovarianceRest<N>);
+    st.scale.reserve(m * (N - 6));
     st.omega_hat.reserve(m * 3);
-    st.dt.reserve(m);
     const bool gyro = cfg.rate_source == RateSource::kGyro;
     st.sigma_v = gyro ? cfg.sigma_arw : cfg.sigma_att_rw;
     st.sigma_u = gyro ? cfg.sigma_rrw : cfg.sigma_rate_rw;
@@ -362,13 +399,13 @@ MekfResult run(const std::vector<TelemetrySample>& samples, const std::vector<Re
         out.first_valid = k;
         // A given q0 is independent of this sample: use its measurements.
         if (cfg.q0_BN) f.updateAll(s, r, c);
-        if (cfg.store_for_smoother) appendStore(st, f, Eigen::Vector3d::Zero(), 0.0);
+        if (cfg.store_for_smoother) appendStore(st, f, Eigen::Vector3d::Zero());
       }
     } else {
       const double dt = (s.t - samples[k - 1].t).toSeconds();
       const Eigen::Vector3d w_hat = f.propagate(dt);
       f.updateAll(s, r, c);
-      if (cfg.store_for_smoother) appendStore(st, f, w_hat, dt);
+      if (cfg.store_for_smoother) appendStore(st, f, w_hat);
     }
     f.setGyro(s.omega_meas_B);
     AttitudeEstimate a = f.estimate(s);

@@ -104,7 +104,7 @@ struct MekfConfig {
   double P0_bias_sigma = 0.0175;     // [rad/s] (1 deg/s)
   double P0_rate_sigma = 0.035;      // gyro-less [rad/s] (2 deg/s)
 
-  // Keep what the RTS smoother needs (priors, posteriors, transitions).
+  // Keep what the RTS smoother needs beyond the estimates (MekfForwardStore).
   bool store_for_smoother = false;
 
   // The best configuration for a sensor set, derived from its noise models
@@ -120,16 +120,21 @@ struct MekfConfig {
 };
 
 // Forward-pass record for the smoother, from the initialisation sample on:
-// per step k (sample first_valid + k) the posterior, and the rate and step
-// that propagated step k-1 to step k (index 0: zero). The smoother recomputes
-// the prior of step k and the transition from them (mekf_covariance_step.h).
+// only what the smoother needs beyond MekfResult::estimates, which already
+// hold every step's t, q_BN, bias (or rate), P_att and P_bias. Per step k
+// (sample first_valid + k):
+//   P_rest     the rest of the posterior covariance's upper triangle, in the
+//              order of mekfCovarianceRestPairs<n>() (mekf_covariance_step.h;
+//              n = 6: the 3 x 3 attitude-bias block, 9 values),
+//   scale      the CSS scale states (n - 6 values; none for n = 6),
+//   omega_hat  the rate that propagated step k-1 to step k (index 0: zero).
+// The smoother recomputes each prior and transition from them with the
+// forward pass's own code. 96 bytes per step for n = 6 (8.3 MB per day at 1 Hz).
 struct MekfForwardStore {
   int n = 6;                            // state dimension
-  std::vector<Quaternion> q_post;       // posterior q_BN
-  std::vector<double> x_post;           // non-attitude states, n - 3 each: bias or rate, then scales
-  std::vector<double> P_post;           // n x n each, column-major
-  std::vector<double> omega_hat;        // 3 each: the rate used from step k-1 to k [rad/s]
-  std::vector<double> dt;               // step length [s]
+  std::vector<double> P_rest;           // n(n+1)/2 - 12 values per step
+  std::vector<double> scale;            // n - 6 values per step
+  std::vector<double> omega_hat;        // 3 per step [rad/s]
   double sigma_v = 0.0, sigma_u = 0.0, sign = 1.0, scale_rw = 0.0;  // the propagation's noise model
 };
 

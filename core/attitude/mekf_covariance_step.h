@@ -6,11 +6,34 @@
 //   P- = Phi P+ Phi^T + Q,  Phi = blockdiag(Phi6, I),  Q = blockdiag(Q6, q_scale dt I)
 // with Phi6, Q6 from gyro_error_propagation.h.
 
+#include <array>
+#include <utility>
+
 #include <Eigen/Core>
 
 #include "core/attitude/gyro_error_propagation.h"
 
 namespace ogns::attitude {
+
+// The entries (row, column) of an N x N covariance's upper triangle outside
+// the attitude and bias/rate diagonal blocks (rows and columns 0-2 and 3-5),
+// column by column: what the smoother's record keeps besides an
+// AttitudeEstimate's P_att and P_bias.
+template <int N>
+constexpr int kMekfCovarianceRest = N * (N + 1) / 2 - 12;
+
+template <int N>
+constexpr std::array<std::pair<int, int>, kMekfCovarianceRest<N>> mekfCovarianceRestPairs() {
+  std::array<std::pair<int, int>, kMekfCovarianceRest<N>> out{};
+  std::size_t k = 0;
+  for (int c = 0; c < N; ++c) {
+    for (int r = 0; r <= c; ++r) {
+      if ((r < 3 && c < 3) || (r >= 3 && r < 6 && c >= 3 && c < 6)) continue;
+      out[k++] = {r, c};
+    }
+  }
+  return out;
+}
 
 template <int N>
 void propagateCovariance(Eigen::Matrix<double, N, N>& P, const ErrorStepMatrices& m, double scale_rw, double dt) {

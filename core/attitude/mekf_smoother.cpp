@@ -1,6 +1,8 @@
 #include "core/attitude/mekf_smoother.h"
 
-#include <Eigen/Cholesky>
+#include <array>
+#include <cmath>
+#include <string>
 
 #include "core/attitude/gyro_error_propagation.h"
 #include "core/attitude/mekf_covariance_step.h"
@@ -10,65 +12,125 @@ namespace ogns::attitude {
 
 namespace {
 
+// B := P^-1 B for a symmetric positive definite N x N P, by Cholesky
+// P = L L^T with forward and back substitution, written out for the fixed
+// size: Eigen's LLT::solve routes even a 6 x 6 right-hand side through its
+// blocked triangular-solve kernels (two thirds of the smoother's instructions
+// before this). Returns false when P is not positive definite.
 template <int N>
-std::vector<AttitudeEstimate> smooth(const MekfResult& fw, std::vector<AttitudeEstimate> out) {
+bool choleskySolveInPlace(const Eigen::Matrix<double, N, N>& P, Eigen::Matrix<double, N, N>& B) {
+  Eigen::Matrix<double, N, N> L;
+  std::array<double, N> inv_diag{};
+  for (int j = 0; j < N; ++j) {
+    double d = P(j, j);
+    for (int k = 0; k < j; ++k) d -= L(j, k) * L(j, k);
+    if (!(d > 0.0)) return false;
+    const double ljj = std::sqrt(d);
+    inv_diag[static_cast<std::size_t>(j)] = 1.0 / ljj;
+    for (int i = j + 1; i < N; ++i) {
+      double v = P(i, j);
+      for (int k = 0; k < j; ++k) v -= L(i, k) * L(j, k);
+      L(i, j) = v * inv_diag[static_cast<std::size_t>(j)];
+    }
+  }
+  for (int c = 0; c < N; ++c) {
+    for (int i = 0; i < N; ++i) {  // L y = b
+      double v = B(i, c);
+      for (int k = 0; k < i; ++k) v -= L(i, k) * B(k, c);
+      B(i, c) = v * inv_diag[static_cast<std::size_t>(i)];
+    }
+    for (int i = N - 1; i >= 0; --i) {  // L^T x = y
+      double v = B(i, c);
+      for (int k = i + 1; k < N; ++k) v -= L(k, i) * B(k, c);
+      B(i, c) = v * inv_diag[static_cast<std::size_t>(i)];
+    }
+  }
+  return true;
+}
+
+// fwd: the forward estimates; out: where the smoothed ones go (may be the
+// same storage: step i is read before it is written, and later steps are
+// no longer read).
+template <int N>
+void smooth(const MekfResult& fw, const std::vector<AttitudeEstimate>& fwd, std::vector<AttitudeEstimate>& out) {
   using Mat = Eigen::Matrix<double, N, N>;
   using Vec = Eigen::Matrix<double, N, 1>;
-  using Map = Eigen::Map<const Mat>;
   constexpr int NX = N - 3;
   using XVec = Eigen::Matrix<double, NX, 1>;
+  static constexpr auto kRest = mekfCovarianceRestPairs<N>();
   const MekfForwardStore& st = fw.store;
-  const std::size_t m = st.q_post.size();
-  if (m == 0) return out;
-  auto Ppost = [&](std::size_t i) { return Map(st.P_post.data() + i * N * N); };
-  auto xpost = [&](std::size_t i) { return Eigen::Map<const XVec>(st.x_post.data() + i * NX); };
+  const std::size_t m = st.omega_hat.size() / 3;
+  if (m == 0) return;
+  const std::size_t f0 = fw.first_valid;
+  const bool gyro = fw.rate_source == RateSource::kGyro;
+  // The forward posterior of step i: the estimate's blocks and the record's rest.
+  struct Posterior {
+    Quaternion q;
+    XVec x;
+    Mat P;
+  };
+  auto posterior = [&](std::size_t i) {
+    const AttitudeEstimate& a = fwd[f0 + i];
+    Posterior p;
+    p.q = a.q_BN;
+    p.x.template head<3>() = gyro ? a.bias_B : *a.omega_B;
+    for (int j = 6; j < N; ++j) p.x(j - 3) = st.scale[i * (N - 6) + static_cast<std::size_t>(j - 6)];
+    p.P.template topLeftCorner<3, 3>() = a.P_att;
+    p.P.template block<3, 3>(3, 3) = a.P_bias;
+    const double* rest = st.P_rest.data() + i * kRest.size();
+    for (std::size_t k = 0; k < kRest.size(); ++k) {
+      p.P(kRest[k].first, kRest[k].second) = rest[k];
+      p.P(kRest[k].second, kRest[k].first) = rest[k];
+    }
+    return p;
+  };
 
   // Smoothed state of the later step (starts at the last posterior).
-  Quaternion q_s = st.q_post[m - 1];
-  XVec x_s = xpost(m - 1);
-  Mat P_s = Ppost(m - 1);
-  const bool gyro = fw.rate_source == RateSource::kGyro;
-  auto write = [&](std::size_t i, const Quaternion& q, const XVec& x, const Mat& P) {
-    AttitudeEstimate& a = out[fw.first_valid + i];
-    const Eigen::Vector3d e = x.template head<3>();
+  Posterior s = posterior(m - 1);
+  auto write = [&](std::size_t i, const Posterior& p) {
+    AttitudeEstimate& a = out[f0 + i];
+    const Eigen::Vector3d e = p.x.template head<3>();
     if (gyro) {
       if (a.omega_B) *a.omega_B += a.bias_B - e;
       a.bias_B = e;
     } else {
       a.omega_B = e;
     }
-    a.q_BN = canonical(q);
-    a.P_att = P.template topLeftCorner<3, 3>();
-    a.P_bias = P.template block<3, 3>(3, 3);
+    a.q_BN = canonical(p.q);
+    a.P_att = p.P.template topLeftCorner<3, 3>();
+    a.P_bias = p.P.template block<3, 3>(3, 3);
   };
-  write(m - 1, q_s, x_s, P_s);
+  write(m - 1, s);
   for (std::size_t i = m - 1; i-- > 0;) {
+    const Posterior f = posterior(i);
     // The forward pass's prior of step i+1 and transition i -> i+1, recomputed
     // exactly as it computed them (the propagation leaves x unchanged).
     const Eigen::Vector3d w(st.omega_hat[3 * (i + 1)], st.omega_hat[3 * (i + 1) + 1], st.omega_hat[3 * (i + 1) + 2]);
-    const double dt = st.dt[i + 1];
+    const double dt = (fwd[f0 + i + 1].t - fwd[f0 + i].t).toSeconds();
     const ErrorStepMatrices sm = errorStepMatrices(w, dt, st.sigma_v, st.sigma_u, st.sign);
-    const Mat Pf = Ppost(i);
-    Mat Pp = Pf;
+    Mat Pp = f.P;
     propagateCovariance<N>(Pp, sm, st.scale_rw, dt);
-    const Quaternion q_prior = propagate(st.q_post[i], w, dt);
+    const Quaternion q_prior = propagate(f.q, w, dt);
     // Phi Pf: only the top three rows change ([Phi11 Phi12] times the top six rows).
-    Mat PhiPf = Pf;
-    PhiPf.template topRows<3>() = sm.Phi.template topRows<3>() * Pf.template topRows<6>();
-    // C = Pf Phi^T Pp^-1  <=>  C^T = Pp^-1 (Phi Pf)   (Pp, Pf symmetric)
-    const Eigen::LLT<Mat> llt(Pp);  // P- = Phi P+ Phi^T + Q is positive definite
-    const Mat C = llt.solve(PhiPf).transpose();
+    Mat PhiPf = f.P;
+    PhiPf.template topRows<3>() = sm.Phi.template topRows<3>() * f.P.template topRows<6>();
+    // C = Pf Phi^T Pp^-1  <=>  C^T = Pp^-1 (Phi Pf)   (Pp, Pf symmetric;
+    // P- = Phi P+ Phi^T + Q is positive definite)
+    if (!choleskySolveInPlace<N>(Pp, PhiPf)) {
+      throw Error(ErrorCode::kInternal, "MEKF prior covariance is not positive definite in the smoother",
+                  {.field = "P_prior", .got = "step " + std::to_string(i + 1)});
+    }
+    const Mat C = PhiPf.transpose();
     Vec dx;
-    dx.template head<3>() = errorVector(q_s, q_prior);
-    dx.template tail<NX>() = x_s - xpost(i);
+    dx.template head<3>() = errorVector(s.q, q_prior);
+    dx.template tail<NX>() = s.x - f.x;
     const Vec dk = C * dx;
-    q_s = applyError(st.q_post[i], dk.template head<3>());
-    x_s = xpost(i) + dk.template tail<NX>();
-    P_s = Pf + C * (P_s - Pp) * C.transpose();
-    P_s = 0.5 * (P_s + P_s.transpose()).eval();
-    write(i, q_s, x_s, P_s);
+    s.q = applyError(f.q, dk.template head<3>());
+    s.x = f.x + dk.template tail<NX>();
+    s.P = f.P + C * (s.P - Pp) * C.transpose();
+    s.P = 0.5 * (s.P + s.P.transpose()).eval();
+    write(i, s);
   }
-  return out;
 }
 
 }  // namespace
@@ -77,13 +139,13 @@ namespace {
 
 void checkStore(const MekfResult& forward) {
   const MekfForwardStore& st = forward.store;
-  const std::size_t m = st.q_post.size();
+  const std::size_t m = st.omega_hat.size() / 3;
   const std::size_t expected = forward.first_valid < forward.estimates.size()
                                    ? forward.estimates.size() - forward.first_valid
                                    : 0;
-  const std::size_t nn = static_cast<std::size_t>(st.n * st.n);
-  if (m != expected || st.x_post.size() != m * static_cast<std::size_t>(st.n - 3) || st.P_post.size() != m * nn ||
-      st.omega_hat.size() != 3 * m || st.dt.size() != m) {
+  const std::size_t rest = st.n == 6 ? kMekfCovarianceRest<6> : kMekfCovarianceRest<12>;
+  if (m != expected || st.omega_hat.size() != 3 * m || st.P_rest.size() != m * rest ||
+      st.scale.size() != m * static_cast<std::size_t>(st.n - 6)) {
     throw Error(ErrorCode::kInvalidArgument,
                 "the MEKF forward pass was not stored for the smoother (set store_for_smoother)",
                 {.field = "store_for_smoother", .expected = "true"});
@@ -98,13 +160,16 @@ void checkStore(const MekfResult& forward) {
 
 std::vector<AttitudeEstimate> smoothMekf(const MekfResult& forward) {
   checkStore(forward);
-  return forward.store.n == 6 ? smooth<6>(forward, forward.estimates) : smooth<12>(forward, forward.estimates);
+  std::vector<AttitudeEstimate> out = forward.estimates;
+  forward.store.n == 6 ? smooth<6>(forward, forward.estimates, out) : smooth<12>(forward, forward.estimates, out);
+  return out;
 }
 
 std::vector<AttitudeEstimate> smoothMekf(MekfResult&& forward) {
   checkStore(forward);
   std::vector<AttitudeEstimate> est = std::move(forward.estimates);
-  return forward.store.n == 6 ? smooth<6>(forward, std::move(est)) : smooth<12>(forward, std::move(est));
+  forward.store.n == 6 ? smooth<6>(forward, est, est) : smooth<12>(forward, est, est);
+  return est;
 }
 
 }  // namespace ogns::attitude

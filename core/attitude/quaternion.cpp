@@ -5,10 +5,21 @@
 namespace ogns::attitude {
 
 Quaternion quaternionFromRotationVector(const Eigen::Vector3d& a) {
-  const double angle = a.norm();
+  const double a2 = a.squaredNorm();
+  // The filters' updates and 1 Hz steps are small angles: below |a| = 0.1 rad
+  // (half angle h < 0.05) the Taylor series of cos h and sin(h)/|a| through
+  // h^8 is exact to double precision (the first dropped terms, h^10/10! and
+  // h^10/(2 11!), are below 3e-20 relative) and needs no sqrt, sin or cos.
+  if (a2 < 0.01) {
+    const double h2 = 0.25 * a2;
+    const double c = 1.0 + h2 * (-1.0 / 2.0 + h2 * (1.0 / 24.0 + h2 * (-1.0 / 720.0 + h2 * (1.0 / 40320.0))));
+    const double k =
+        0.5 * (1.0 + h2 * (-1.0 / 6.0 + h2 * (1.0 / 120.0 + h2 * (-1.0 / 5040.0 + h2 * (1.0 / 362880.0)))));
+    return Quaternion(c, k * a.x(), k * a.y(), k * a.z());
+  }
+  const double angle = std::sqrt(a2);
   const double half = 0.5 * angle;
-  // sin(half)/angle -> 1/2 - angle^2/48 for small angles (no 0/0).
-  const double k = angle < 1e-8 ? 0.5 - angle * angle / 48.0 : std::sin(half) / angle;
+  const double k = std::sin(half) / angle;
   return Quaternion(std::cos(half), k * a.x(), k * a.y(), k * a.z());
 }
 

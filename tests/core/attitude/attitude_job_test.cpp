@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "core/attitude/attitude_job.h"
+#include "core/attitude/environment.h"
 #include "core/attitude/igrf.h"
 #include "core/error.h"
 #include "core/frames/gcrs.h"
@@ -88,6 +89,37 @@ TEST(AttitudeJob, ReferenceVectorsRotateFieldAndPositionIntoGcrs) {
   // Midnight on the same meridian: umbra.
   const ReferenceVectors night = referenceVectorsAt(Instant::fromUtc(2025, 3, 20, 0, 0, 0.0), s, env);
   EXPECT_DOUBLE_EQ(night.sunlit_fraction, 0.0);
+}
+
+// The job's held-Q path (Q and the Sun from 10-minute knots) against the
+// per-sample ERFA path over six hours: gcrs.h bounds Q's error held 5 min by
+// 5e-9 rad and environment.h the Sun's chord error by 2e-9 rad; asserted at
+// 2e-8 rad (and the 1e-6 rad budget for the job is far above it).
+TEST(AttitudeJob, HeldQReferenceVectorsMatchThePerSampleErfaPath) {
+  const IgrfModel igrf = dipole(-30000.0);
+  AttitudeEnvironment env;
+  env.igrf = &igrf;
+  const Instant t0 = Instant::fromUtc(2025, 3, 20, 12, 0, 0.0);
+  EnvironmentKnots knots(t0);
+  auto angle = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); };
+  double worst_b = 0.0, worst_s = 0.0, worst_r = 0.0;
+  for (double dt = 0.0; dt < 6 * 3600.0; dt += 137.3) {
+    const Instant t = t0 + Duration::seconds(dt);
+    StateItrf s;
+    const double u = 1.1e-3 * dt;
+    s.r_m = 6.9e6 * Eigen::Vector3d(std::cos(u), 0.6 * std::sin(u), 0.8 * std::sin(u));
+    s.v_mps = 7.6e3 * Eigen::Vector3d(-std::sin(u), 0.6 * std::cos(u), 0.8 * std::cos(u));
+    const ReferenceVectors exact = referenceVectorsAt(t, s, env);
+    const ReferenceVectors held = referenceVectorsAt(t, s, env, knots);
+    worst_b = std::max(worst_b, angle(exact.B_N, held.B_N));
+    worst_s = std::max(worst_s, angle(exact.s_sun_N, held.s_sun_N));
+    worst_r = std::max(worst_r, (exact.r_N - held.r_N).norm() / exact.r_N.norm());
+    EXPECT_NEAR(held.B_N.norm(), exact.B_N.norm(), 1e-15);
+    EXPECT_NEAR(held.sunlit_fraction, exact.sunlit_fraction, 1e-6);
+  }
+  EXPECT_LT(worst_b, 2e-8);
+  EXPECT_LT(worst_s, 2e-8);
+  EXPECT_LT(worst_r, 2e-8);
 }
 
 TEST(AttitudeJob, InputChecksAndNotYetMergedMethods) {

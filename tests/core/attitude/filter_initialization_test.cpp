@@ -14,6 +14,14 @@ TEST(AttitudeFilterInitialization, WahbaSvdRecoversTheAttitudeFromTwoExactVector
   ASSERT_TRUE(est.has_value());
   EXPECT_LT(errorAngle(q, *est), 1e-12);
   EXPECT_FALSE(wahbaSvd({q * r1, q * r1}, {r1, r1}, {1.0, 1.0}).has_value());  // collinear
+  // Very unequal weights (a 0.01 deg field against a 15 deg Sun: ratio 2e6)
+  // with good geometry still solve: the collinearity test is geometric.
+  const auto uneq = wahbaSvd({q * r1, q * r2}, {r1, r2}, {3e7, 15.0});
+  ASSERT_TRUE(uneq.has_value());
+  EXPECT_LT(errorAngle(q, *uneq), 1e-9);
+  // Within 1e-4 rad of one line: no start.
+  const Eigen::Vector3d r3 = (r1.normalized() + 5e-5 * r1.normalized().cross(r2).normalized()).normalized();
+  EXPECT_FALSE(wahbaSvd({q * r1, q * r3}, {r1, r3}, {1.0, 1.0}).has_value());
 }
 
 // Seed 002: three lit sensors give the exact Sun vector (LS, Eq. 9); one lit

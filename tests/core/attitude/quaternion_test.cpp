@@ -64,6 +64,19 @@ TEST(AttitudeQuaternion, RotationVectorRoundTripAllAngles) {
   }
 }
 
+// quaternionFromRotationVector takes a Taylor series below 0.1 rad: it must
+// equal the closed form (cos, sin) to round-off on both sides of the switch.
+TEST(AttitudeQuaternion, SmallAngleSeriesMatchesTheClosedForm) {
+  const Eigen::Vector3d axis = Eigen::Vector3d(0.3, -0.8, 0.52).normalized();
+  for (double angle : {1e-9, 1e-4, 0.01, 0.05, 0.0999999, 0.1, 0.1000001}) {
+    const Quaternion q = quaternionFromRotationVector(angle * axis);
+    const double h = 0.5 * angle;
+    EXPECT_NEAR(q.w(), std::cos(h), 2e-16) << angle;
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(q.vec()(i), std::sin(h) * axis(i), 2e-16) << angle;
+    EXPECT_NEAR(q.norm(), 1.0, 3e-16) << angle;
+  }
+}
+
 TEST(AttitudeQuaternion, ErrorAngleIsAccurateForSmallAndLargeAngles) {
   const Quaternion q = Quaternion(0.3, -0.5, 0.7, 0.1).normalized();
   for (double angle : {1e-10, 1e-7, 0.01, 1.0, 2.5, kPi}) {
