@@ -33,20 +33,34 @@ ErrorStepMatrices errorStepMatrices(const Eigen::Vector3d& omega_hat_B, double d
     c4 = (0.5 * x * x + c - 1.0) / (w2 * w2);
     c5 = (x * x * x / 3.0 + 2.0 * s - 2.0 * x) / (w3 * w2);
   }
-  const Eigen::Matrix3d K = skew(omega_hat_B);
-  const Eigen::Matrix3d K2 = K * K;
-  const Eigen::Matrix3d I = Eigen::Matrix3d::Identity();
+  // Every block is a I + b [w x] + c [w x]^2, with [w x]^2 = w w^T - |w|^2 I:
+  // filled entry by entry (no 3 x 3 products).
+  const Eigen::Vector3d& w3 = omega_hat_B;
+  const double wx = w3.x(), wy = w3.y(), wz = w3.z();
+  const double w2 = wx * wx + wy * wy + wz * wz;
+  auto block = [&](double a, double b, double c, auto&& out) {
+    const double d = a - c * w2;
+    out(0, 0) = d + c * wx * wx;
+    out(1, 1) = d + c * wy * wy;
+    out(2, 2) = d + c * wz * wz;
+    const double xy = c * wx * wy, xz = c * wx * wz, yz = c * wy * wz;
+    out(0, 1) = xy - b * wz;
+    out(1, 0) = xy + b * wz;
+    out(0, 2) = xz + b * wy;
+    out(2, 0) = xz - b * wy;
+    out(1, 2) = yz - b * wx;
+    out(2, 1) = yz + b * wx;
+  };
 
   ErrorStepMatrices m;
   // Phi11 = exp(-[w x] dt); Phi12 = sign * int_0^dt exp(-[w x] s) ds.
-  m.Phi.topLeftCorner<3, 3>() = I - c1 * K + c2 * K2;
-  m.Phi.topRightCorner<3, 3>() = sign * (dt * I - c2 * K + c3 * K2);
+  block(1.0, -c1, c2, m.Phi.topLeftCorner<3, 3>());
+  block(sign * dt, -sign * c2, sign * c3, m.Phi.topRightCorner<3, 3>());
   const double qv = sigma_v * sigma_v, qu = sigma_u * sigma_u;
-  m.Q.topLeftCorner<3, 3>() = qv * dt * I + qu * (dt3 / 3.0 * I + c5 * K2);
-  const Eigen::Matrix3d q12 = sign * qu * (0.5 * dt2 * I - c3 * K + c4 * K2);
-  m.Q.topRightCorner<3, 3>() = q12;
-  m.Q.bottomLeftCorner<3, 3>() = q12.transpose();
-  m.Q.bottomRightCorner<3, 3>() = qu * dt * I;
+  block(qv * dt + qu * dt3 / 3.0, 0.0, qu * c5, m.Q.topLeftCorner<3, 3>());
+  block(sign * qu * 0.5 * dt2, -sign * qu * c3, sign * qu * c4, m.Q.topRightCorner<3, 3>());
+  m.Q.bottomLeftCorner<3, 3>() = m.Q.topRightCorner<3, 3>().transpose();
+  m.Q.bottomRightCorner<3, 3>() = qu * dt * Eigen::Matrix3d::Identity();
   return m;
 }
 

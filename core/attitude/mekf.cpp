@@ -169,8 +169,7 @@ class Filter {
     }
   }
 
-  AttitudeEstimate estimate(const TelemetrySample& s) const {
-    AttitudeEstimate a;
+  void estimate(const TelemetrySample& s, AttitudeEstimate& a) const {
     a.t = s.t;
     a.valid = init_;
     a.q_BN = canonical(q_);
@@ -182,7 +181,6 @@ class Filter {
     } else {
       a.omega_B = e_;
     }
-    return a;
   }
 
   const Quaternion& q() const { return q_; }
@@ -192,6 +190,16 @@ class Filter {
 
  private:
   static double sq(double v) { return v * v; }
+
+ public:
+  // P := (P + P^T) / 2 in place (the same numbers as the expression: + commutes).
+  static void symmetrise(Mat& P) {
+    for (int j = 1; j < N; ++j) {
+      for (int i = 0; i < j; ++i) P(i, j) = P(j, i) = 0.5 * (P(i, j) + P(j, i));
+    }
+  }
+
+ private:
 
   double minThreshold() const {
     double t = 0.0;
@@ -340,10 +348,10 @@ class Filter {
       }
       if (!dx.allFinite()) return false;
     }
-    const Mat A = P_ - K * PHt.transpose();
-    const Eigen::Matrix<double, N, M> KRmAHt = K * R - timesHt<M>(A, H);
-    P_ = A + KRmAHt * K.transpose();
-    P_ = 0.5 * (P_ + P_.transpose()).eval();
+    P_.noalias() -= K * PHt.transpose();  // A
+    const Eigen::Matrix<double, N, M> KRmAHt = K * R - timesHt<M>(P_, H);
+    P_.noalias() += KRmAHt * K.transpose();
+    symmetrise(P_);
     q_ = applyError(q_, dx.template head<3>());
     e_ += dx.template segment<3>(3);
     for (int j = 6; j < N; ++j) scale_[static_cast<std::size_t>(j - 6)] += dx(j);
@@ -364,9 +372,11 @@ class Filter {
 template <int N>
 void appendStore(MekfForwardStore& st, const Filter<N>& f, const Eigen::Vector3d& w_hat) {
   static constexpr auto kRest = mekfCovarianceRestPairs<N>();
-  for (const auto& [r, c] : kRest) st.P_rest.push_back(f.P()(r, c));
+  std::array<double, kRest.size()> rest;
+  for (std::size_t k = 0; k < kRest.size(); ++k) rest[k] = f.P()(kRest[k].first, kRest[k].second);
+  st.P_rest.insert(st.P_rest.end(), rest.begin(), rest.end());
   for (int j = 6; j < N; ++j) st.scale.push_back(f.scale(static_cast<std::size_t>(j - 6)));
-  for (int i = 0; i < 3; ++i) st.omega_hat.push_back(w_hat(i));
+  st.omega_hat.insert(st.omega_hat.end(), w_hat.data(), w_hat.data() + 3);
 }
 
 template <int N>
@@ -408,10 +418,10 @@ MekfResult run(const std::vector<TelemetrySample>& samples, const std::vector<Re
       if (cfg.store_for_smoother) appendStore(st, f, w_hat);
     }
     f.setGyro(s.omega_meas_B);
-    AttitudeEstimate a = f.estimate(s);
+    AttitudeEstimate& a = out.estimates.emplace_back();
+    f.estimate(s, a);
     a.counts = c;
     out.totals += c;
-    out.estimates.push_back(a);
   }
   if (cfg.estimate_css_scale) {
     for (std::size_t j = 0; j < cfg.css.size(); ++j) out.css_scale.push_back(f.scale(j));

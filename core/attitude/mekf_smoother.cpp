@@ -12,38 +12,35 @@ namespace ogns::attitude {
 
 namespace {
 
-// B := P^-1 B for a symmetric positive definite N x N P, by Cholesky
-// P = L L^T with forward and back substitution, written out for the fixed
-// size: Eigen's LLT::solve routes even a 6 x 6 right-hand side through its
-// blocked triangular-solve kernels (two thirds of the smoother's instructions
-// before this). Returns false when P is not positive definite.
+// X := X P^-1 for a symmetric positive definite N x N P, by Cholesky
+// P = L L^T: X L L^T = X0 is solved as Y L^T = X0 (forward over the columns),
+// then X L = Y (backward). Every step is a whole-column update, which the
+// compiler vectorises; Eigen's LLT::solve would route even a 6 x 6
+// right-hand side through its blocked triangular-solve kernels (two thirds
+// of the smoother's instructions before this). Returns false when P is not
+// positive definite.
 template <int N>
-bool choleskySolveInPlace(const Eigen::Matrix<double, N, N>& P, Eigen::Matrix<double, N, N>& B) {
+bool solveRightInPlace(const Eigen::Matrix<double, N, N>& P, Eigen::Matrix<double, N, N>& X) {
   Eigen::Matrix<double, N, N> L;
   std::array<double, N> inv_diag{};
   for (int j = 0; j < N; ++j) {
     double d = P(j, j);
     for (int k = 0; k < j; ++k) d -= L(j, k) * L(j, k);
     if (!(d > 0.0)) return false;
-    const double ljj = std::sqrt(d);
-    inv_diag[static_cast<std::size_t>(j)] = 1.0 / ljj;
+    inv_diag[static_cast<std::size_t>(j)] = 1.0 / std::sqrt(d);
     for (int i = j + 1; i < N; ++i) {
       double v = P(i, j);
       for (int k = 0; k < j; ++k) v -= L(i, k) * L(j, k);
       L(i, j) = v * inv_diag[static_cast<std::size_t>(j)];
     }
   }
-  for (int c = 0; c < N; ++c) {
-    for (int i = 0; i < N; ++i) {  // L y = b
-      double v = B(i, c);
-      for (int k = 0; k < i; ++k) v -= L(i, k) * B(k, c);
-      B(i, c) = v * inv_diag[static_cast<std::size_t>(i)];
-    }
-    for (int i = N - 1; i >= 0; --i) {  // L^T x = y
-      double v = B(i, c);
-      for (int k = i + 1; k < N; ++k) v -= L(k, i) * B(k, c);
-      B(i, c) = v * inv_diag[static_cast<std::size_t>(i)];
-    }
+  for (int j = 0; j < N; ++j) {  // Y L^T = X0
+    for (int k = 0; k < j; ++k) X.col(j) -= L(j, k) * X.col(k);
+    X.col(j) *= inv_diag[static_cast<std::size_t>(j)];
+  }
+  for (int j = N - 1; j >= 0; --j) {  // X L = Y
+    for (int k = j + 1; k < N; ++k) X.col(j) -= L(k, j) * X.col(k);
+    X.col(j) *= inv_diag[static_cast<std::size_t>(j)];
   }
   return true;
 }
@@ -111,24 +108,27 @@ void smooth(const MekfResult& fw, const std::vector<AttitudeEstimate>& fwd, std:
     Mat Pp = f.P;
     propagateCovariance<N>(Pp, sm, st.scale_rw, dt);
     const Quaternion q_prior = propagate(f.q, w, dt);
-    // Phi Pf: only the top three rows change ([Phi11 Phi12] times the top six rows).
-    Mat PhiPf = f.P;
-    PhiPf.template topRows<3>() = sm.Phi.template topRows<3>() * f.P.template topRows<6>();
-    // C = Pf Phi^T Pp^-1  <=>  C^T = Pp^-1 (Phi Pf)   (Pp, Pf symmetric;
-    // P- = Phi P+ Phi^T + Q is positive definite)
-    if (!choleskySolveInPlace<N>(Pp, PhiPf)) {
+    // Pf Phi^T: only the first three columns change (the top six columns
+    // times [Phi11 Phi12]^T); then C = Pf Phi^T Pp^-1 (P- = Phi P+ Phi^T + Q
+    // is positive definite).
+    Mat C = f.P;
+    C.template leftCols<3>() = f.P.template leftCols<6>() * sm.Phi.template topRows<3>().transpose();
+    if (!solveRightInPlace<N>(Pp, C)) {
       throw Error(ErrorCode::kInternal, "MEKF prior covariance is not positive definite in the smoother",
                   {.field = "P_prior", .got = "step " + std::to_string(i + 1)});
     }
-    const Mat C = PhiPf.transpose();
     Vec dx;
     dx.template head<3>() = errorVector(s.q, q_prior);
     dx.template tail<NX>() = s.x - f.x;
     const Vec dk = C * dx;
     s.q = applyError(f.q, dk.template head<3>());
     s.x = f.x + dk.template tail<NX>();
-    s.P = f.P + C * (s.P - Pp) * C.transpose();
-    s.P = 0.5 * (s.P + s.P.transpose()).eval();
+    const Mat CD = C * (s.P - Pp);
+    s.P = f.P;
+    s.P.noalias() += CD * C.transpose();
+    for (int c = 1; c < N; ++c) {  // (P + P^T) / 2 in place
+      for (int r = 0; r < c; ++r) s.P(r, c) = s.P(c, r) = 0.5 * (s.P(r, c) + s.P(c, r));
+    }
     write(i, s);
   }
 }
