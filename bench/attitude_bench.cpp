@@ -4,6 +4,10 @@
 // (issue 14 budget: <= 0.1 s on one core for both), and the GT-1 EKF.
 // The telemetry is synthesised once outside the timed loop (a constant-rate
 // tumble on a circular ISS orbit, dipole field, cylindrical shadow).
+// Timed region of the MEKF / smoother benchmarks: the estimators only. The
+// reference vectors (model field, Sun, shadow) are inputs, precomputed once,
+// as the attitude job computes them before the filter (attitude_job.h); their
+// cost is measured separately below (BM_JobReferenceVectorsHour*).
 // Results: bench/RESULTS.md, section "attitude estimators". Nothing is asserted.
 //
 //   build/bench/attitude_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
@@ -14,7 +18,10 @@
 #include <random>
 #include <utility>
 
+#include "core/attitude/attitude_job.h"
+#include "core/attitude/environment.h"
 #include "core/attitude/gt1_ekf.h"
+#include "core/attitude/igrf.h"
 #include "core/attitude/mekf.h"
 #include "core/attitude/mekf_smoother.h"
 
@@ -122,6 +129,45 @@ void BM_Gt1EkfDay(benchmark::State& st) {
   for (auto _ : st) benchmark::DoNotOptimize(runGt1Ekf(d.samples, d.refs, cfg));
 }
 BENCHMARK(BM_Gt1EkfDay)->Unit(benchmark::kMillisecond);
+
+// The attitude job's reference vectors (attitude_job.h referenceVectorsAt)
+// over one hour at 1 Hz: per-sample ERFA (eraC2t06a + eraEpv00) against the
+// held-Q path the job uses (Q and the Sun from 10-minute knots). Field: an
+// axial dipole (the IGRF sum, ~1 us, is not what differs).
+IgrfModel dipoleModel() {
+  IgrfCoefficients c;
+  for (double y : {2020.0, 2025.0}) {
+    IgrfCoefficients::Epoch e;
+    e.year = y;
+    e.g_nt[IgrfCoefficients::index(1, 0)] = -30000.0;
+    c.epochs.push_back(e);
+  }
+  return IgrfModel(c);
+}
+
+template <bool kHeldQ>
+void BM_JobReferenceVectorsHour(benchmark::State& st) {
+  static const IgrfModel igrf = dipoleModel();
+  AttitudeEnvironment env;
+  env.igrf = &igrf;
+  const Instant t0 = Instant::fromUtc(2025, 3, 20, 12, 0, 0.0);
+  for (auto _ : st) {
+    EnvironmentKnots knots(t0);
+    for (int k = 0; k < 3600; ++k) {
+      const Instant t = t0 + Duration::seconds(k);
+      StateItrf s;
+      const double u = 1.1e-3 * k;
+      s.r_m = 6.9e6 * Eigen::Vector3d(std::cos(u), 0.6 * std::sin(u), 0.8 * std::sin(u));
+      if constexpr (kHeldQ) {
+        benchmark::DoNotOptimize(referenceVectorsAt(t, s, env, knots));
+      } else {
+        benchmark::DoNotOptimize(referenceVectorsAt(t, s, env));
+      }
+    }
+  }
+}
+BENCHMARK(BM_JobReferenceVectorsHour<false>)->Name("BM_JobReferenceVectorsHourExactErfa")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_JobReferenceVectorsHour<true>)->Name("BM_JobReferenceVectorsHourHeldQ")->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
