@@ -17,6 +17,8 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
+#include <random>
 #include <vector>
 
 #include "core/attitude/css_sun_field_calibration.h"
@@ -238,8 +240,8 @@ namespace {
 // seeds lacked), how far the five solvers are from each other (with two
 // vectors they must agree to round-off: Wahba's minimum is unique), and how
 // far the MEKF (rate random-walk model, magnetometer direction + the
-// calibrated Sun vector as a 15 deg vector) would stay from QUEST -- see
-// the note at the end of the test.
+// calibrated Sun vector as a 15 deg vector) stays from QUEST (the tests
+// after this one).
 TEST(GrbalphaAttitudeRef, SingleFrameSolversOnThePass) {
   REQUIRE_GRBALPHA();
   const Pass& p = pass();
@@ -278,10 +280,180 @@ TEST(GrbalphaAttitudeRef, SingleFrameSolversOnThePass) {
   // about the field, which the 1:225 weights make small but not zero).
   EXPECT_LT(worst_spread, 0.2);
 
-  // Not asserted here: the gyro-less MEKF (rate random walk, field direction
-  // 1 deg, this Sun vector as a 15 deg vector) run on these samples differs
-  // from QUEST by 99 deg RMS (measured 2026-12-21): it does not lock on at
-  // this pass's tumble rate and 2 s sampling; open in bench/RESULTS.md.
+}
+
+// The gyro-less MEKF on the pass (rate as a state, random-walk model;
+// magnetometer direction; the calibrated CSS Sun vector as a vector
+// measurement) against QUEST on the same vectors.
+struct GyrolessSetup {
+  double sigma_rate_rw = 1e-2;  // [rad/s^(3/2)]
+  double mag_sigma_deg = 3.5;   // field direction, incl. the time-tag jitter [deg]
+  double sun_sigma_deg = 15.0;  // calibrated Sun vector [deg]
+};
+
+MekfConfig gyrolessConfig(const GyrolessSetup& g) {
+  MekfConfig c;
+  c.rate_source = RateSource::kRandomWalk;
+  c.css_use = CssUse::kNone;
+  c.mag_use = MagnetometerUse::kDirection;
+  c.mag_direction_sigma = g.mag_sigma_deg * kDeg;
+  c.fss_sigma_rad = g.sun_sigma_deg * kDeg;
+  c.sigma_rate_rw = g.sigma_rate_rw;
+  c.P0_rate_sigma = 0.2;  // [rad/s] (11 deg/s: the rate is unknown at the start)
+  return c;
+}
+
+struct Disagreement {
+  double rms_rad = 0.0, max_rad = 0.0;
+  std::size_t n = 0;
+};
+
+// Over the samples from `skip` on (the filter's convergence excluded).
+Disagreement disagreement(const std::vector<std::optional<Quaternion>>& a, const std::vector<AttitudeEstimate>& b,
+                          std::size_t skip) {
+  Disagreement d;
+  double s2 = 0.0;
+  for (std::size_t k = skip; k < a.size(); ++k) {
+    if (!a[k] || !b[k].valid) continue;
+    const double e = errorAngle(*a[k], b[k].q_BN);
+    s2 += e * e;
+    d.max_rad = std::max(d.max_rad, e);
+    ++d.n;
+  }
+  d.rms_rad = d.n ? std::sqrt(s2 / static_cast<double>(d.n)) : 0.0;
+  return d;
+}
+
+std::optional<Quaternion> quest(const Eigen::Vector3d& b, const Eigen::Vector3d& B_N, const Eigen::Vector3d& s,
+                                const Eigen::Vector3d& s_N, const GyrolessSetup& g) {
+  const double a_mag = 1.0 / std::pow(g.mag_sigma_deg * kDeg, 2), a_sun = 1.0 / std::pow(g.sun_sigma_deg * kDeg, 2);
+  return solveWahba(WahbaMethod::kQuest, {{b, B_N, a_mag}, {s, s_N, a_sun}}).q_BN;
+}
+
+// Why the gyro-less MEKF was 99 deg from QUEST (it is not a sign or frame
+// error: the synthetic twin below, same times and geometry, tracks the
+// truth), and what fixes it:
+//  - the rate: GRBAlpha tumbles at ~11 deg/s (the MEKF's and the
+//    QUEST-differenced rates agree), an unknown-inertia body whose body rate
+//    changes by up to delta |w|^2 ~ 0.2 (0.2 rad/s)^2 = 8e-3 rad/s^2
+//    (torque-free Euler equations, inertia asymmetry delta ~ 0.2): a random
+//    walk covering that over a ~2 s step needs sigma_rate_rw ~ 1e-2
+//    rad/s^(3/2), not the slow-body 1e-4 used before (with which the
+//    estimate drifts about the field axis, where only the 15 deg Sun vector
+//    pulls it back);
+//  - the time tags are whole seconds (dt2 in the team's npz is int64, the
+//    steps alternate 1 s / 3 s): at 11.5 deg/s an unknown sub-second offset
+//    is 11.5 / sqrt(12) = 3.3 deg of apparent field-direction noise, so the
+//    field direction gets sqrt(1^2 + 3.3^2) = 3.5 deg, not 1 deg.
+// Tolerance: without an attitude truth the MEKF can only be compared with
+// the single-frame solutions, whose own error about the field axis is the
+// Sun vector's (14.5 deg RMS in the calibrated fit, divided by the sine of a
+// field-Sun angle >= 50 deg): a filter on the truth differs from QUEST by
+// about that, ~15-19 deg RMS (the twin: 12.7 deg for a QUEST error of 15.7
+// deg). Asserted: < 20 deg RMS after the first 20 samples (40 s of
+// convergence); the earlier configuration is printed for the record.
+TEST(GrbalphaAttitudeRef, GyrolessMekfFollowsTheSingleFrameSolutions) {
+  REQUIRE_GRBALPHA();
+  const Pass& p = pass();
+  const std::vector<CoarseSunSensor> faces = grbalphaFaces();
+  const CssCalibrationFit fit = fitCssSunFieldAngle(faces, p.check, {}, CssCalibrationOptions{});
+  const GyrolessSetup g;
+  std::vector<TelemetrySample> samples;
+  std::vector<ReferenceVectors> refs;
+  std::vector<std::optional<Quaternion>> q_quest;
+  for (std::size_t k = 0; k < p.rows.size(); ++k) {
+    TelemetrySample s;
+    s.t = p.rows[k].t;
+    s.B_meas_B = p.rows[k].mag_meas_B;
+    const SunVectorEstimate sv = sunVectorCalibrated(faces, p.check[k].css, fit.calibration, CssCalibrationOptions{});
+    q_quest.push_back(std::nullopt);
+    if (sv.valid) {
+      s.s_fss_B = sv.s_B;
+      q_quest.back() = quest(p.rows[k].mag_meas_B, p.B_N[k], sv.s_B, p.s_N[k], g);
+    }
+    ReferenceVectors r;
+    r.t = s.t;
+    r.B_N = p.B_N[k];
+    r.s_sun_N = p.s_N[k];
+    samples.push_back(s);
+    refs.push_back(r);
+  }
+  const MekfResult r = runMekf(samples, refs, gyrolessConfig(g));
+  const Disagreement d = disagreement(q_quest, r.estimates, 20);
+  GyrolessSetup before;
+  before.sigma_rate_rw = 1e-4;
+  before.mag_sigma_deg = 1.0;
+  const Disagreement d0 = disagreement(q_quest, runMekf(samples, refs, gyrolessConfig(before)).estimates, 20);
+  std::printf("GRBAlpha gyro-less MEKF vs QUEST (%zu samples after the first 20): RMS %.2f max %.2f deg; rate at the "
+              "end %.2f deg/s; measurements used/rejected: field %d/%d, Sun %d/%d. Before (rate rw 1e-4, field 1 deg): "
+              "RMS %.2f max %.2f deg\n",
+              d.n, d.rms_rad / kDeg, d.max_rad / kDeg, r.estimates.back().omega_B->norm() / kDeg, r.totals.mag_used,
+              r.totals.mag_rejected, r.totals.fss_used, r.totals.fss_rejected, d0.rms_rad / kDeg, d0.max_rad / kDeg);
+  EXPECT_GT(d.n, 100u);
+  EXPECT_LT(d.rms_rad, 20.0 * kDeg);
+  EXPECT_GT(r.estimates.back().omega_B->norm(), 5.0 * kDeg);  // it tumbles (the field turns > 2.4 deg/s in the body)
+}
+
+// The synthetic twin: the pass's time tags and model vectors, a constant
+// body rate of 11.5 deg/s, true sample times jittered uniformly in [0, 1) s
+// behind the whole-second tags, white noise 1 deg on the field direction and
+// 15 deg on the Sun vector. Asserted: the gyro-less MEKF with the pass's
+// configuration beats QUEST against the truth (the point of a filter) and
+// is within 10 deg RMS of it (measured 7.9: the rate random walk sized for
+// a changing rate is loose for this constant one); and it is the same order
+// from QUEST as on the real pass.
+TEST(GrbalphaAttitudeRef, GyrolessMekfSyntheticTwinTracksTheTruth) {
+  REQUIRE_GRBALPHA();
+  const Pass& p = pass();
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  auto noisy = [&](const Eigen::Vector3d& v, double sig) {
+    const Eigen::Vector3d u = v.normalized();
+    Eigen::Vector3d n(gauss(rng), gauss(rng), gauss(rng));
+    n -= u * u.dot(n);
+    return Eigen::Vector3d((u + sig * n).normalized());
+  };
+  const GyrolessSetup g;
+  const Eigen::Vector3d w(-8.0 * kDeg, -2.5 * kDeg, 7.5 * kDeg);
+  Quaternion q = quaternionFromRotationVector(Eigen::Vector3d(0.4, -1.2, 2.0));
+  std::vector<TelemetrySample> samples;
+  std::vector<ReferenceVectors> refs;
+  std::vector<std::optional<Quaternion>> truth, q_quest;
+  double jitter_prev = 0.0;
+  for (std::size_t k = 0; k < p.rows.size(); ++k) {
+    const double jitter = uniform(rng);
+    if (k > 0) q = propagate(q, w, (p.rows[k].t - p.rows[k - 1].t).toSeconds() + jitter - jitter_prev);
+    jitter_prev = jitter;
+    TelemetrySample s;
+    s.t = p.rows[k].t;
+    s.B_meas_B = noisy(q * p.B_N[k], 1.0 * kDeg);
+    s.s_fss_B = noisy(q * p.s_N[k], g.sun_sigma_deg * kDeg);
+    ReferenceVectors r;
+    r.t = s.t;
+    r.B_N = p.B_N[k];
+    r.s_sun_N = p.s_N[k];
+    samples.push_back(s);
+    refs.push_back(r);
+    truth.push_back(q);
+    q_quest.push_back(quest(*s.B_meas_B, r.B_N, *s.s_fss_B, r.s_sun_N, g));
+  }
+  const MekfResult r = runMekf(samples, refs, gyrolessConfig(g));
+  const Disagreement to_truth = disagreement(truth, r.estimates, 20);
+  const Disagreement to_quest = disagreement(q_quest, r.estimates, 20);
+  std::vector<AttitudeEstimate> quest_as_estimates;
+  for (const auto& x : q_quest) {
+    AttitudeEstimate a;
+    a.valid = true;
+    a.q_BN = *x;
+    quest_as_estimates.push_back(a);
+  }
+  const Disagreement quest_to_truth = disagreement(truth, quest_as_estimates, 20);
+  std::printf("GRBAlpha synthetic twin: MEKF - truth %.2f deg RMS, QUEST - truth %.2f, MEKF - QUEST %.2f\n",
+              to_truth.rms_rad / kDeg, quest_to_truth.rms_rad / kDeg, to_quest.rms_rad / kDeg);
+  EXPECT_LT(to_truth.rms_rad, 0.6 * quest_to_truth.rms_rad);
+  EXPECT_LT(to_truth.rms_rad, 10.0 * kDeg);
+  EXPECT_LT(to_quest.rms_rad, 20.0 * kDeg);
 }
 
 }  // namespace
