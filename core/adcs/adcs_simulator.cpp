@@ -77,9 +77,12 @@ AdcsResult simulateAdcs(const AdcsScenario& sc, const std::vector<attitude::Refe
     if (pointing && sum.switch_time_s < 0.0) sum.switch_time_s = t;
 
     Eigen::Vector3d m_req = Eigen::Vector3d::Zero();
+    Eigen::Vector3d tau_ideal = Eigen::Vector3d::Zero();
     if (sc.control) {
-      if (pointing) {
-        m_req = quaternionPdDipole(q_BO, w_BO_B, B_B, sc.pd_gains);
+      if (pointing && sc.ideal_torque_pointing) {
+        tau_ideal = quaternionPdTorque(q_BO, sc.pd_damp_inertial_rate ? st.omega_BN_B : w_BO_B, sc.pd_gains);
+      } else if (pointing) {
+        m_req = quaternionPdDipole(q_BO, sc.pd_damp_inertial_rate ? st.omega_BN_B : w_BO_B, B_B, sc.pd_gains);
       } else {
         const Eigen::Vector3d dB = k == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d((B_B - B_prev_B) / T);
         switch (sc.detumble_law) {
@@ -90,7 +93,7 @@ AdcsResult simulateAdcs(const AdcsScenario& sc, const std::vector<attitude::Refe
       }
     }
     B_prev_B = B_B;
-    if (sc.control) m_req -= sc.dipole_compensation_B;
+    if (sc.control && !(pointing && sc.ideal_torque_pointing)) m_req -= sc.dipole_compensation_B;
     const MagnetorquerCommand cmd = mtq.command(m_req);
 
     AdcsSample s;
@@ -127,10 +130,16 @@ AdcsResult simulateAdcs(const AdcsScenario& sc, const std::vector<attitude::Refe
       const Eigen::Vector3d v = (1.0 - f) * e.v_N + f * e1.v_N;
       const Eigen::Vector3d Bb = x.q_BN * ((1.0 - f) * e.B_N + f * e1.B_N);
       attitude::BodyTorques tq;
-      tq.tau_ext_B = m_c.cross(Bb);
+      tq.tau_ext_B = m_c.cross(Bb) + tau_ideal;
       if (sc.gravity_gradient) tq.tau_ext_B += attitude::gravityGradientTorque(sc.inertia_B, x.q_BN, r, kMu);
       if (!sc.residual_dipole_B.isZero()) tq.tau_ext_B += residualDipoleTorque(sc.residual_dipole_B, Bb);
-      if (sc.aerodynamic) tq.tau_ext_B += aerodynamicTorque(density(r.norm() - kEarthRadius), sc.aero, x.q_BN * v);
+      if (sc.aerodynamic) {
+        const double rho = density(r.norm() - kEarthRadius);
+        tq.tau_ext_B += sc.aero.moving_cp_eq312a
+                            ? aerodynamicTorqueAt(rho, sc.aero.drag_area_m2, movingCentreOfPressure(sc.aero, x.omega_BN_B, ts),
+                                                  x.q_BN * v)
+                            : aerodynamicTorque(rho, sc.aero, x.q_BN * v);
+      }
       if (sc.solar_pressure)
         tq.tau_ext_B += solarRadiationTorque(sc.srp, x.q_BN * e.s_sun_N, e.sunlit_fraction, e.sun_distance_m / 1.495978707e11);
       return tq;

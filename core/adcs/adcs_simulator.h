@@ -68,6 +68,11 @@ struct AdcsScenario {
   bool solar_pressure = true;
   SrpParameters srp;
   bool control = true;                   // false: actuators off (disturbance-only runs)
+  // Pointing with an ideal 3-axis torquer (the PD torque applied as is, no
+  // magnetorquer, no power): the reference the magnetic loop is compared to.
+  bool ideal_torque_pointing = false;
+  // Damping on omega_BN_B (seed 001 Eq. 6.19 writes omega_B) instead of omega_BO_B.
+  bool pd_damp_inertial_rate = false;
 };
 
 struct AdcsSample {

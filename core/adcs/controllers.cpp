@@ -23,13 +23,18 @@ Eigen::Vector3d gyroFeedbackDipole(const Eigen::Vector3d& omega_B, const Eigen::
   return gain * (omega_B * kDegPerRad).cross(B_B) * m_max;
 }
 
-Eigen::Vector3d quaternionPdDipole(const attitude::Quaternion& q_BO_in, const Eigen::Vector3d& omega_BO_B,
-                                   const Eigen::Vector3d& B_B, const PdGains& g) {
+Eigen::Vector3d quaternionPdTorque(const attitude::Quaternion& q_BO_in, const Eigen::Vector3d& omega_BO_B,
+                                   const PdGains& g) {
   const attitude::Quaternion q = attitude::canonical(q_BO_in);  // shortest way round
   // Vector part of q_BO in the q_BN convention: q_BO = (cos, -sin(a/2) e) for
   // a rotation of the body by a about e from O (quaternion.h: v_B = q v_O), so
   // the restoring torque is +k_e q_vec.
-  const Eigen::Vector3d tau = g.k_e * q.vec() - g.k_w * omega_BO_B;
+  return g.k_e * q.vec() - g.k_w * omega_BO_B;
+}
+
+Eigen::Vector3d quaternionPdDipole(const attitude::Quaternion& q_BO_in, const Eigen::Vector3d& omega_BO_B,
+                                   const Eigen::Vector3d& B_B, const PdGains& g) {
+  const Eigen::Vector3d tau = quaternionPdTorque(q_BO_in, omega_BO_B, g);
   const double b2 = B_B.squaredNorm();
   if (b2 == 0.0) return Eigen::Vector3d::Zero();
   return B_B.cross(tau) / b2;

@@ -49,6 +49,9 @@ struct PdGains {
 };
 // q_BO: body relative to the orbit (LVLH) frame; omega_BO_B the body rate
 // relative to O [rad/s]. Returns the requested dipole [A m^2] (Eq. 6.19/6.20).
+// The PD torque demand itself, tau_d = k_e q_vec - k_w omega_BO (the sign of
+// q_vec for the q_BN convention, see quaternionPdDipole) [N m].
+Eigen::Vector3d quaternionPdTorque(const attitude::Quaternion& q_BO, const Eigen::Vector3d& omega_BO_B, const PdGains& gains);
 Eigen::Vector3d quaternionPdDipole(const attitude::Quaternion& q_BO, const Eigen::Vector3d& omega_BO_B,
                                    const Eigen::Vector3d& B_B, const PdGains& gains);
 

@@ -16,6 +16,17 @@ Eigen::Vector3d aerodynamicTorque(double rho_kgpm3, const AeroParameters& p, con
   return p.r_cp_B.cross(aerodynamicForce(rho_kgpm3, p.drag_area_m2, v_rel_B));
 }
 
+Eigen::Vector3d aerodynamicTorqueAt(double rho, double cda, const Eigen::Vector3d& r_cp_B, const Eigen::Vector3d& v_rel_B) {
+  return r_cp_B.cross(aerodynamicForce(rho, cda, v_rel_B));
+}
+
+Eigen::Vector3d movingCentreOfPressure(const AeroParameters& p, const Eigen::Vector3d& w, double t) {
+  constexpr double k120 = 2.0 * 3.14159265358979323846 / 3.0;
+  const double r0 = p.r_cp_B.norm();
+  return r0 * Eigen::Vector3d(std::cos(w.x() * t + p.cp_phase_rad), std::cos(w.y() * t + p.cp_phase_rad + k120),
+                              std::cos(w.z() * t + p.cp_phase_rad + 2.0 * k120));
+}
+
 Eigen::Vector3d residualDipoleTorque(const Eigen::Vector3d& m_r_B, const Eigen::Vector3d& B_B) {
   return m_r_B.cross(B_B);
 }

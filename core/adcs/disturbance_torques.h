@@ -38,12 +38,23 @@ inline constexpr double kTable72DragArea_m2 = 0.02655;
 struct AeroParameters {
   double drag_area_m2 = kTable72DragArea_m2;  // C_d * A [m^2]
   Eigen::Vector3d r_cp_B = Eigen::Vector3d(0.01, 0.0, 0.0);  // centre of pressure - centre of mass [m]
+  // Seed 001 Eq. 3.12a moving centre of pressure (used by the ADCS simulator
+  // when true): r_cp = r_d0 [cos(w_x t + l1), cos(w_y t + l2), cos(w_z t + l3)]
+  // with w = omega_BN_B, r_d0 = |r_cp_B| and l = l0 + (0, 120, 240) deg.
+  bool moving_cp_eq312a = false;
+  double cp_phase_rad = 0.0;  // l0 [rad] (the seed draws it at random)
 };
+
+// Eq. 3.12a centre of pressure at time t [s] for body rate omega_B [rad/s] [m].
+Eigen::Vector3d movingCentreOfPressure(const AeroParameters& p, const Eigen::Vector3d& omega_B, double t_s);
 
 // F_d [N] in the frame of v_rel (any frame), rho [kg/m^3], v_rel [m/s].
 Eigen::Vector3d aerodynamicForce(double rho_kgpm3, double drag_area_m2, const Eigen::Vector3d& v_rel);
 // tau_d = r_cp_B x F_d_B [N m]; v_rel_B the air-relative velocity in B [m/s].
 Eigen::Vector3d aerodynamicTorque(double rho_kgpm3, const AeroParameters& p, const Eigen::Vector3d& v_rel_B);
+// Same with an explicit centre of pressure r_cp_B [m] (Eq. 3.12a's moving one).
+Eigen::Vector3d aerodynamicTorqueAt(double rho_kgpm3, double drag_area_m2, const Eigen::Vector3d& r_cp_B,
+                                    const Eigen::Vector3d& v_rel_B);
 
 // tau = m_r x B [N m], m_r [A m^2], B [T] (seed 001 Eq. 3.8).
 Eigen::Vector3d residualDipoleTorque(const Eigen::Vector3d& m_r_B, const Eigen::Vector3d& B_B);

@@ -102,18 +102,49 @@ TEST(AdcsClosedLoopIntegration, NadirPointingSec73) {
       const std::size_t end = all.find(';', pos);
       const std::string item = all.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
       AdcsScenario t = sc;
-      if (std::getenv("OGNS_ADCS_NODIST")) {
-        t.residual_dipole_B.setZero();
-        t.aerodynamic = t.solar_pressure = t.gravity_gradient = false;
+      if (const char* d = std::getenv("OGNS_ADCS_DIST")) {  // subset of "gg,aero,res,srp" to keep
+        const std::string ds(d);
+        if (ds.find("res") == std::string::npos) t.residual_dipole_B.setZero();
+        t.aerodynamic = ds.find("aero") != std::string::npos;
+        t.solar_pressure = ds.find("srp") != std::string::npos;
+        t.gravity_gradient = ds.find("gg") != std::string::npos;
       }
       std::sscanf(item.c_str(), "%lf,%lf", &t.pd_gains.k_e, &t.pd_gains.k_w);
-      printPointing(item.c_str(), simulateAdcs(t, E.env, E.orbital_period_s, valladoDensity).summary);
+      if (std::getenv("OGNS_ADCS_CP312")) t.aero.moving_cp_eq312a = true;
+      if (std::getenv("OGNS_ADCS_IDEAL")) t.ideal_torque_pointing = true;
+      if (std::getenv("OGNS_ADCS_WBN")) t.pd_damp_inertial_rate = true;
+      if (std::getenv("OGNS_ADCS_COMP")) t.dipole_compensation_B = t.residual_dipole_B;
+      const AdcsResult rr = simulateAdcs(t, E.env, E.orbital_period_s, valladoDensity);
+      printPointing(item.c_str(), rr.summary);
+      if (std::getenv("OGNS_ADCS_TRACE"))
+        for (std::size_t k = 0; k < rr.samples.size(); k += 600)
+          std::printf("  t %6.0f  nadir %6.1f deg  att %6.1f deg  |w_BO| %.3f deg/s  P %.1f mW\n", rr.samples[k].t_s,
+                      rr.samples[k].nadir_error_rad / kDeg, rr.samples[k].attitude_error_rad / kDeg,
+                      rr.samples[k].omega_BO_B.norm() / kDeg, 1e3 * rr.samples[k].power_W);
       if (end == std::string::npos) break;
       pos = end + 1;
     }
   }
   const AdcsResult r = simulateAdcs(sc, E.env, E.orbital_period_s, valladoDensity);
   printPointing("ogns default PD", r.summary);
+  // The same PD law with an ideal 3-axis torquer (no magnetic projection) at
+  // k_e 1e-5, k_w 3e-4 holds nadir against every disturbance: the law, its
+  // signs and the LVLH frame are right; the magnetorquer loop is what fails
+  // (bench/RESULTS.md). Tolerance: >= 95 % within 10 deg (ogns's own goal).
+  AdcsScenario ideal = sc;
+  ideal.ideal_torque_pointing = true;
+  ideal.pd_gains = {1e-5, 3e-4};
+  const AdcsSummary si = simulateAdcs(ideal, E.env, E.orbital_period_s, valladoDensity).summary;
+  printPointing("ideal torquer PD 1e-5,3e-4", si);
+  EXPECT_GE(si.within10_after_first_orbit, 0.95);
+  // Best magnetic configuration found (residual dipole compensated, Eq. 3.12a
+  // moving centre of pressure, k_e 1e-6, k_w 1e-4): printed, far from the seed.
+  AdcsScenario best = sc;
+  best.pd_gains = {1e-6, 1e-4};
+  best.dipole_compensation_B = best.residual_dipole_B;
+  best.aero.moving_cp_eq312a = true;
+  printPointing("magnetic PD 1e-6,1e-4 + dipole compensation + Eq. 3.12a",
+                simulateAdcs(best, E.env, E.orbital_period_s, valladoDensity).summary);
   // Not reached: the seed's figures (see bench/RESULTS.md). Checked here: the
   // energy bookkeeping (mean power x span = energy; peak <= 3 coils at 0.8).
   const double span = static_cast<double>(E.env.size() - 1) * 0.5;
