@@ -87,7 +87,11 @@ AdcsResult simulateAdcs(const AdcsScenario& sc, const std::vector<attitude::Refe
         const Eigen::Vector3d dB = k == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d((B_B - B_prev_B) / T);
         switch (sc.detumble_law) {
           case DetumbleLaw::kBdot: m_req = bdotDipole(dB, sc.detumble_gains.bdot_gain, m_max); break;
-          case DetumbleLaw::kBangBangBdot: m_req = bangBangBdotDipole(dB, sc.detumble_gains.bangbang_duty, m_max); break;
+          case DetumbleLaw::kBangBangBdot:
+            m_req = sc.detumble_gains.bangbang_normalized
+                        ? bangBangBdotDipoleNormalized(dB, sc.detumble_gains.bangbang_duty, m_max)
+                        : bangBangBdotDipole(dB, sc.detumble_gains.bangbang_duty, m_max);
+            break;
           case DetumbleLaw::kGyroFeedback: m_req = gyroFeedbackDipole(st.omega_BN_B, B_B, sc.detumble_gains.gyro_gain, m_max); break;
         }
       }

@@ -17,6 +17,12 @@ Eigen::Vector3d bangBangBdotDipole(const Eigen::Vector3d& dBdt_B, double duty, d
   return -duty * m_max * Eigen::Vector3d(sgn(dBdt_B.x()), sgn(dBdt_B.y()), sgn(dBdt_B.z()));
 }
 
+Eigen::Vector3d bangBangBdotDipoleNormalized(const Eigen::Vector3d& dBdt_B, double duty, double m_max) {
+  const double n = dBdt_B.norm();
+  if (n == 0.0) return Eigen::Vector3d::Zero();
+  return -duty * m_max * dBdt_B / n;
+}
+
 Eigen::Vector3d gyroFeedbackDipole(const Eigen::Vector3d& omega_B, const Eigen::Vector3d& B_B, double gain,
                                    double m_max) {
   // m = k (omega x B): torque m x B = k (omega x B) x B = -k |B|^2 (I - bb^T) omega  (Eq. 6.13)

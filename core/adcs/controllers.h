@@ -31,7 +31,15 @@ struct DetumbleGains {
   double bdot_gain = 0.00025;          // |k_b| [duty per nT/s] (seed 001 Sec. 7.2)
   double bangbang_duty = 0.1;          // D_bb [-]
   double gyro_gain = 3500.0;           // |k_g| [duty per (deg/s * T)]
+  // Seed 001 Sec. 7.2: "the bang bang B-dot works with normalized vectors":
+  // D = -D_bb dB/|dB| (true, the default) rather than Eq. 6.11's per-axis
+  // sign. Table 7.16's bang-bang energy rate, 37-39 mW in all four cases, is
+  // the normalised law's D_bb (|u_x|+|u_y|+|u_z|) V^2/R = 0.1 x 1.5 x 259 mW
+  // on average; the per-axis sign would draw 78 mW.
+  bool bangbang_normalized = true;
 };
+// D = -D_bb dB/|dB| [A m^2 = duty x m_max] (the normalised bang-bang B-dot).
+Eigen::Vector3d bangBangBdotDipoleNormalized(const Eigen::Vector3d& dBdt_B, double duty, double m_max_Am2);
 
 // dB/dt in B components [T/s]; m_max per coil [A m^2]. Returns the requested dipole.
 Eigen::Vector3d bdotDipole(const Eigen::Vector3d& dBdt_B, double gain, double m_max_Am2);

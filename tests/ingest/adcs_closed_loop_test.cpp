@@ -34,21 +34,27 @@ AdcsScenario base() {
   return sc;
 }
 
-// Seed 001 Table 7.16 (l. 1762-1775). Table 7.15's initial conditions are lost
-// in the seed's text; the four cases here are ogns's reading of its words:
-// case 1 a low rate, cases 2-3 the limit rate about different axes from
-// different attitudes, case 4 as case 3 in a 15 deg inclination orbit.
-// Delta-t: time to |omega_BO| < 5 deg/s (Sec. 6.2); Delta-E: magnetorquer
-// electrical energy until then (P = |D| V^2/R per coil). Control period 2 s
-// (Sec. 7.3: "the 2 s used in detumbling"). A comparison, not a reproduction:
-// the test checks only that every controller detumbles within 3 orbits.
+// Seed 001 Table 7.16 (l. 1762-1775). Table 7.15 itself is an image lost in
+// the seed's text; its conditions are taken from the words of Sec. 7.2
+// (l. 1749): case 1 "one low rate for a quick assessment of the most probable
+// case" (no figure: 8 deg/s here, a guess), cases 2-3 "the established limit
+// rate magnitude" -- 30 deg/s, the only limit the seed establishes (Sec. 1.2,
+// l. 328: "stop tumbling from at least 30 deg/s") -- "with different
+// directions of rotation and different initial attitudes", case 4 a third
+// such direction and attitude in a 15 deg inclination orbit. Directions and attitudes are not given (ogns's
+// choice below). Delta-t: time to |omega_BO| < 5 deg/s (Sec. 6.2); Delta-E:
+// magnetorquer electrical energy until then (P = |D| V^2/R per coil; the
+// bang-bang B-dot normalised, controllers.h). Control period 2 s (Sec. 7.3:
+// "the 2 s used in detumbling"). A comparison, not a reproduction: the test
+// checks that B-dot and gyro feedback detumble within 3 orbits and that the
+// bang-bang draws the seed's 37-39 mW (its energy over its time) within 25 %.
 TEST(AdcsClosedLoopIntegration, DetumblingTable716) {
   OGNS_REQUIRE_SHARED("igrf/igrf14coeffs.txt");
   struct Case { Eigen::Vector3d w; Eigen::Vector3d rotvec; double incl; };
   const Case cases[] = {{Eigen::Vector3d(1, 1, 1).normalized() * 8.0 * kDeg, Eigen::Vector3d::Zero(), -1.0},
-                        {Eigen::Vector3d(0, 0, 1) * 20.0 * kDeg, Eigen::Vector3d(0.3, 0.0, 0.0), -1.0},
-                        {Eigen::Vector3d(1, -1, 0.5).normalized() * 20.0 * kDeg, Eigen::Vector3d(0, 1.0, 0.5), -1.0},
-                        {Eigen::Vector3d(1, -1, 0.5).normalized() * 20.0 * kDeg, Eigen::Vector3d(0, 1.0, 0.5), 15.0 * kDeg}};
+                        {Eigen::Vector3d(0, 0, 1) * 30.0 * kDeg, Eigen::Vector3d(0.3, 0.0, 0.0), -1.0},
+                        {Eigen::Vector3d(1, -1, 0.5).normalized() * 30.0 * kDeg, Eigen::Vector3d(0, 1.0, 0.5), -1.0},
+                        {Eigen::Vector3d(0.5, 1, -1).normalized() * 30.0 * kDeg, Eigen::Vector3d(-0.5, 0.0, 1.0), 15.0 * kDeg}};
   const double seed_dt[4][3] = {{217, 1006, 230}, {17182, 2094, 7170}, {390, 4030, 392}, {332, 2255, 313}};
   const double seed_dE[4][3] = {{50, 38, 47}, {774, 82, 485}, {161, 150, 133}, {132, 84, 105}};
   const char* names[3] = {"B-dot", "bang-bang", "gyro"};
@@ -69,6 +75,10 @@ TEST(AdcsClosedLoopIntegration, DetumblingTable716) {
       if (l != 1) {  // bang-bang at D = 0.1 may need more than the 4-orbit span (reported as -1)
         EXPECT_GT(r.summary.detumble_time_s, 0.0) << "case " << c + 1 << " " << names[l];
         EXPECT_LT(r.summary.detumble_time_s, 3.0 * E.orbital_period_s) << "case " << c + 1 << " " << names[l];
+      } else {
+        const double p = r.summary.total_energy_J / (static_cast<double>(E.env.size() - 1) * 2.0);
+        std::printf("     bang-bang mean power %.1f mW (seed 37-39 mW)\n", 1e3 * p);
+        EXPECT_NEAR(p, 0.038, 0.25 * 0.038);
       }
     }
   }
