@@ -33,6 +33,33 @@ double valladoDensity(double height_m) {
   return atm.density(height_m);
 }
 
+std::vector<attitude::ReferenceVectors> interpolateEnvironment(const std::vector<attitude::ReferenceVectors>& c,
+                                                               int factor) {
+  if (factor < 1) bad("factor", "interpolation factor must be >= 1", ">= 1", std::to_string(factor));
+  if (c.size() < 2) bad("environment", "needs at least two samples", ">= 2", std::to_string(c.size()));
+  std::vector<attitude::ReferenceVectors> out;
+  out.reserve((c.size() - 1) * static_cast<std::size_t>(factor) + 1);
+  for (std::size_t k = 0; k + 1 < c.size(); ++k) {
+    const auto& a = c[k];
+    const auto& b = c[k + 1];
+    const double span = (b.t - a.t).toSeconds();
+    for (int j = 0; j < factor; ++j) {
+      const double f = static_cast<double>(j) / factor;
+      attitude::ReferenceVectors e;
+      e.t = a.t + Duration::seconds(f * span);
+      e.r_N = (1.0 - f) * a.r_N + f * b.r_N;
+      e.v_N = (1.0 - f) * a.v_N + f * b.v_N;
+      e.B_N = (1.0 - f) * a.B_N + f * b.B_N;
+      e.s_sun_N = ((1.0 - f) * a.s_sun_N + f * b.s_sun_N).normalized();
+      e.sunlit_fraction = (1.0 - f) * a.sunlit_fraction + f * b.sunlit_fraction;
+      e.sun_distance_m = (1.0 - f) * a.sun_distance_m + f * b.sun_distance_m;
+      out.push_back(e);
+    }
+  }
+  out.push_back(c.back());
+  return out;
+}
+
 AdcsResult simulateAdcs(const AdcsScenario& sc, const std::vector<attitude::ReferenceVectors>& env,
                         double orbital_period_s, DensityFunction density) {
   const double T = sc.control_period_s;

@@ -116,6 +116,17 @@ using DensityFunction = double (*)(double height_m);
 AdcsResult simulateAdcs(const AdcsScenario& sc, const std::vector<attitude::ReferenceVectors>& env,
                         double orbital_period_s, DensityFunction density);
 
+// Environment at a finer spacing from a coarse table: `factor` samples per
+// coarse interval, linear interpolation of r, v, B, the Sun direction
+// (renormalised), sunlit fraction and distance (the time stamp advanced by the
+// fine spacing). Building the IGRF/Sun/shadow table is what dominates a run
+// (bench/RESULTS.md); at a 5 s coarse step in LEO the interpolation error is
+// < 3e-5 relative in r and B (chord of a 0.33 deg arc, field ~2n). The last
+// coarse sample is kept as the last fine one. Throws kInvalidArgument for
+// factor < 1 or fewer than 2 coarse samples.
+std::vector<attitude::ReferenceVectors> interpolateEnvironment(const std::vector<attitude::ReferenceVectors>& coarse,
+                                                               int factor);
+
 // Vallado Table 8-4 exponential atmosphere (core/orbit/exponential_atmosphere.h).
 double valladoDensity(double height_m);
 

@@ -133,3 +133,28 @@ TEST(AdcsPhysics, PdPointingConvergesWithoutDisturbances) {
 
 }  // namespace
 }  // namespace ogns::adcs
+
+namespace ogns::adcs {
+namespace {
+
+// interpolateEnvironment: a 5 s table of the circular test orbit refined x10
+// against the table computed directly at 0.5 s. Tolerance 3e-5 relative in
+// r and B (the header's bound: chord of a 0.33 deg arc).
+TEST(AdcsEnvironmentInterpolation, FiveSecondTableToHalfSecond) {
+  const auto coarse = testenv::circular(400e3, 0.9, 5.0, 200);
+  const auto fine = testenv::circular(400e3, 0.9, 0.5, 1991);
+  const auto got = interpolateEnvironment(coarse, 10);
+  ASSERT_EQ(got.size(), fine.size());
+  double er = 0.0, eb = 0.0;
+  for (std::size_t k = 0; k < fine.size(); ++k) {
+    er = std::max(er, (got[k].r_N - fine[k].r_N).norm() / fine[k].r_N.norm());
+    eb = std::max(eb, (got[k].B_N - fine[k].B_N).norm() / fine[k].B_N.norm());
+  }
+  std::printf("interpolated 5 s -> 0.5 s: max rel error r %.2e, B %.2e\n", er, eb);
+  EXPECT_LT(er, 3e-5);
+  EXPECT_LT(eb, 3e-5);
+  EXPECT_THROW(interpolateEnvironment(coarse, 0), std::exception);
+}
+
+}  // namespace
+}  // namespace ogns::adcs
