@@ -81,6 +81,7 @@ AdcsResult simulateAdcs(const AdcsScenario& sc, const std::vector<attitude::Refe
   res.samples.reserve(env.size());
   const double ke0 = body.kineticEnergy(st);
   bool pointing = sc.start_in_pointing;
+  Eigen::Vector3d m_hat = sc.dipole_compensation_B;  // residual-dipole estimate [A m^2]
   Eigen::Vector3d B_prev_B = st.q_BN * env[0].B_N;
   double energy = 0.0, energy_after = 0.0, peak = 0.0;
   std::size_t n_after = 0, in20 = 0, in10 = 0, in5 = 0;
@@ -106,10 +107,21 @@ AdcsResult simulateAdcs(const AdcsScenario& sc, const std::vector<attitude::Refe
     Eigen::Vector3d m_req = Eigen::Vector3d::Zero();
     Eigen::Vector3d tau_ideal = Eigen::Vector3d::Zero();
     if (sc.control) {
-      if (pointing && sc.ideal_torque_pointing) {
-        tau_ideal = quaternionPdTorque(q_BO, sc.pd_damp_inertial_rate ? st.omega_BN_B : w_BO_B, sc.pd_gains);
+      const Eigen::Vector3d w_fb = sc.pd_damp_inertial_rate ? Eigen::Vector3d(st.omega_BN_B) : w_BO_B;
+      Eigen::Vector3d tau_d = Eigen::Vector3d::Zero();
+      if (pointing && sc.pd_nadir_only) {
+        const Eigen::Vector3d n_B = st.q_BN * (-e.r_N.normalized());
+        Eigen::Vector3d w = w_fb;
+        w.z() *= sc.pd_nadir_yaw_damping;
+        tau_d = sc.pd_gains.k_e * 0.5 * Eigen::Vector3d::UnitZ().cross(n_B) - sc.pd_gains.k_w * w;
       } else if (pointing) {
-        m_req = quaternionPdDipole(q_BO, sc.pd_damp_inertial_rate ? st.omega_BN_B : w_BO_B, B_B, sc.pd_gains);
+        tau_d = quaternionPdTorque(q_BO, w_fb, sc.pd_gains);
+      }
+      if (pointing && sc.ideal_torque_pointing) {
+        tau_ideal = tau_d;
+      } else if (pointing) {
+        const double b2 = B_B.squaredNorm();
+        m_req = b2 > 0.0 ? Eigen::Vector3d(B_B.cross(tau_d) / b2) : Eigen::Vector3d::Zero();
       } else {
         const Eigen::Vector3d dB = k == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d((B_B - B_prev_B) / T);
         switch (sc.detumble_law) {
@@ -124,7 +136,10 @@ AdcsResult simulateAdcs(const AdcsScenario& sc, const std::vector<attitude::Refe
       }
     }
     B_prev_B = B_B;
-    if (sc.control && !(pointing && sc.ideal_torque_pointing)) m_req -= sc.dipole_compensation_B;
+    if (sc.control && !(pointing && sc.ideal_torque_pointing)) {
+      if (pointing && sc.dipole_estimator_time_s > 0.0) m_hat -= (T / sc.dipole_estimator_time_s) * m_req;
+      m_req -= (pointing && sc.dipole_estimator_time_s > 0.0) ? m_hat : sc.dipole_compensation_B;
+    }
     const MagnetorquerCommand cmd = mtq.command(m_req);
 
     AdcsSample s;
@@ -201,6 +216,7 @@ AdcsResult simulateAdcs(const AdcsScenario& sc, const std::vector<attitude::Refe
     sum.within5_after_first_orbit = static_cast<double>(in5) / n;
   }
   sum.kinetic_energy_change_J = body.kineticEnergy(st) - ke0;
+  sum.dipole_estimate_B = m_hat;
   return res;
 }
 

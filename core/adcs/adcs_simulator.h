@@ -73,6 +73,21 @@ struct AdcsScenario {
   bool ideal_torque_pointing = false;
   // Damping on omega_BN_B (seed 001 Eq. 6.19 writes omega_B) instead of omega_BO_B.
   bool pd_damp_inertial_rate = false;
+  // ogns's variant: point +z_B at nadir with yaw free. The proportional term
+  // acts on e = (z_B x n_B) / 2 (n_B the nadir unit vector in B; |e| =
+  // sin(angle)/2, the small-angle q_vec of the two tilt axes) instead of the
+  // full q_BO vector part, so no torque is asked about the pointing axis:
+  // tau_d = k_e e - k_w omega_BO (then the same magnetic projection).
+  bool pd_nadir_only = false;
+  // On-board residual-dipole estimate (ogns's addition; 0 = off): in pointing
+  // the compensation m_hat (starting at dipole_compensation_B) integrates the
+  // PD dipole, m_hat <- m_hat - (T / tau) m_pd, and the command is
+  // m_pd - m_hat. A constant body-fixed residual dipole makes the PD hold
+  // m_pd ~ -(m_r - m_hat) perpendicular to B; as B turns over the orbit every
+  // component is seen, so m_hat -> m_r (integral action on the dipole) [s].
+  double dipole_estimator_time_s = 0.0;
+  // Yaw-rate damping weight in the nadir-only law (1 = damp all of omega_BO).
+  double pd_nadir_yaw_damping = 1.0;
 };
 
 struct AdcsSample {
@@ -100,6 +115,7 @@ struct AdcsSummary {
   double within10_after_first_orbit = 0.0;
   double within5_after_first_orbit = 0.0;
   double control_work_J = 0.0;         // int tau_c . omega dt [J]
+  Eigen::Vector3d dipole_estimate_B = Eigen::Vector3d::Zero();  // final m_hat (estimator on) [A m^2]
   double kinetic_energy_change_J = 0.0;  // 1/2 w^T J w end - start [J]
 };
 

@@ -123,9 +123,14 @@ TEST(AdcsClosedLoopIntegration, NadirPointingSec73) {
       if (std::getenv("OGNS_ADCS_CP312")) t.aero.moving_cp_eq312a = true;
       if (std::getenv("OGNS_ADCS_IDEAL")) t.ideal_torque_pointing = true;
       if (std::getenv("OGNS_ADCS_WBN")) t.pd_damp_inertial_rate = true;
-      if (std::getenv("OGNS_ADCS_COMP")) t.dipole_compensation_B = t.residual_dipole_B;
+      if (std::getenv("OGNS_ADCS_NADIR")) t.pd_nadir_only = true;
+      if (const char* c = std::getenv("OGNS_ADCS_EST")) t.dipole_estimator_time_s = std::atof(c);
+      if (const char* y = std::getenv("OGNS_ADCS_YAWD")) t.pd_nadir_yaw_damping = std::atof(y);
+      if (const char* c = std::getenv("OGNS_ADCS_COMP")) t.dipole_compensation_B = std::atof(c) * t.residual_dipole_B;
       const AdcsResult rr = simulateAdcs(t, E.env, E.orbital_period_s, valladoDensity);
       printPointing(item.c_str(), rr.summary);
+      std::printf("  dipole estimate %.4f %.4f %.4f mA m^2\n", 1e3 * rr.summary.dipole_estimate_B.x(),
+                  1e3 * rr.summary.dipole_estimate_B.y(), 1e3 * rr.summary.dipole_estimate_B.z());
       if (std::getenv("OGNS_ADCS_TRACE"))
         for (std::size_t k = 0; k < rr.samples.size(); k += 600)
           std::printf("  t %6.0f  nadir %6.1f deg  att %6.1f deg  |w_BO| %.3f deg/s  P %.1f mW\n", rr.samples[k].t_s,
@@ -147,14 +152,33 @@ TEST(AdcsClosedLoopIntegration, NadirPointingSec73) {
   const AdcsSummary si = simulateAdcs(ideal, E.env, E.orbital_period_s, valladoDensity).summary;
   printPointing("ideal torquer PD 1e-5,3e-4", si);
   EXPECT_GE(si.within10_after_first_orbit, 0.95);
-  // Best magnetic configuration found (residual dipole compensated, Eq. 3.12a
-  // moving centre of pressure, k_e 1e-6, k_w 1e-4): printed, far from the seed.
-  AdcsScenario best = sc;
-  best.pd_gains = {1e-6, 1e-4};
-  best.dipole_compensation_B = best.residual_dipole_B;
-  best.aero.moving_cp_eq312a = true;
-  printPointing("magnetic PD 1e-6,1e-4 + dipole compensation + Eq. 3.12a",
-                simulateAdcs(best, E.env, E.orbital_period_s, valladoDensity).summary);
+  // ogns's own tuning on the same hardware (bench/RESULTS.md): point +z_B at
+  // nadir with yaw free (pd_nadir_only), magnetic projection as the seed.
+  // (a) residual dipole known and subtracted (calibrated on ground): k_e 3e-8,
+  //     k_w 1e-5. Goal of issue 15: >= 95 % within 10 deg after orbit 1 at
+  //     no more than the seed's 10.5 mW mean -- asserted.
+  AdcsScenario known = sc;
+  known.pd_nadir_only = true;
+  known.pd_gains = {3e-8, 1e-5};
+  known.dipole_compensation_B = known.residual_dipole_B;
+  const AdcsSummary sk = simulateAdcs(known, E.env, E.orbital_period_s, valladoDensity).summary;
+  printPointing("ogns nadir-only PD 3e-8,1e-5, residual dipole known", sk);
+  EXPECT_GE(sk.within10_after_first_orbit, 0.95);
+  EXPECT_LE(sk.mean_power_W, 10.5e-3);
+  // (b) residual dipole unknown, learnt on board (dipole_estimator_time_s
+  //     700 s, from zero): k_e 1e-7, k_w 3e-5. Asserted: the estimate
+  //     converges to the true 5 mA m^2 within 2 %, and >= 85 % within 10 deg
+  //     (measured 90.6 %; the landscape is sensitive to gains, see RESULTS).
+  AdcsScenario learnt = sc;
+  learnt.pd_nadir_only = true;
+  learnt.pd_gains = {1e-7, 3e-5};
+  learnt.dipole_estimator_time_s = 700.0;
+  const AdcsSummary sl = simulateAdcs(learnt, E.env, E.orbital_period_s, valladoDensity).summary;
+  printPointing("ogns nadir-only PD 1e-7,3e-5, residual dipole learnt on board (700 s)", sl);
+  std::printf("  learnt dipole %.4f %.4f %.4f mA m^2 (true 5, 0, 0)\n", 1e3 * sl.dipole_estimate_B.x(),
+              1e3 * sl.dipole_estimate_B.y(), 1e3 * sl.dipole_estimate_B.z());
+  EXPECT_LT((sl.dipole_estimate_B - sc.residual_dipole_B).norm(), 0.02 * sc.residual_dipole_B.norm());
+  EXPECT_GE(sl.within10_after_first_orbit, 0.85);
   // Not reached: the seed's figures (see bench/RESULTS.md). Checked here: the
   // energy bookkeeping (mean power x span = energy; peak <= 3 coils at 0.8).
   const double span = static_cast<double>(E.env.size() - 1) * 0.5;
