@@ -33,6 +33,33 @@ double valladoDensity(double height_m) {
   return atm.density(height_m);
 }
 
+std::vector<attitude::ReferenceVectors> interpolateEnvironment(const std::vector<attitude::ReferenceVectors>& c,
+                                                               int factor) {
+  if (factor < 1) bad("factor", "interpolation factor must be >= 1", ">= 1", std::to_string(factor));
+  if (c.size() < 2) bad("environment", "needs at least two samples", ">= 2", std::to_string(c.size()));
+  std::vector<attitude::ReferenceVectors> out;
+  out.reserve((c.size() - 1) * static_cast<std::size_t>(factor) + 1);
+  for (std::size_t k = 0; k + 1 < c.size(); ++k) {
+    const auto& a = c[k];
+    const auto& b = c[k + 1];
+    const double span = (b.t - a.t).toSeconds();
+    for (int j = 0; j < factor; ++j) {
+      const double f = static_cast<double>(j) / factor;
+      attitude::ReferenceVectors e;
+      e.t = a.t + Duration::seconds(f * span);
+      e.r_N = (1.0 - f) * a.r_N + f * b.r_N;
+      e.v_N = (1.0 - f) * a.v_N + f * b.v_N;
+      e.B_N = (1.0 - f) * a.B_N + f * b.B_N;
+      e.s_sun_N = ((1.0 - f) * a.s_sun_N + f * b.s_sun_N).normalized();
+      e.sunlit_fraction = (1.0 - f) * a.sunlit_fraction + f * b.sunlit_fraction;
+      e.sun_distance_m = (1.0 - f) * a.sun_distance_m + f * b.sun_distance_m;
+      out.push_back(e);
+    }
+  }
+  out.push_back(c.back());
+  return out;
+}
+
 AdcsResult simulateAdcs(const AdcsScenario& sc, const std::vector<attitude::ReferenceVectors>& env,
                         double orbital_period_s, DensityFunction density) {
   const double T = sc.control_period_s;
@@ -54,6 +81,7 @@ AdcsResult simulateAdcs(const AdcsScenario& sc, const std::vector<attitude::Refe
   res.samples.reserve(env.size());
   const double ke0 = body.kineticEnergy(st);
   bool pointing = sc.start_in_pointing;
+  Eigen::Vector3d m_hat = sc.dipole_compensation_B;  // residual-dipole estimate [A m^2]
   Eigen::Vector3d B_prev_B = st.q_BN * env[0].B_N;
   double energy = 0.0, energy_after = 0.0, peak = 0.0;
   std::size_t n_after = 0, in20 = 0, in10 = 0, in5 = 0;
@@ -77,20 +105,41 @@ AdcsResult simulateAdcs(const AdcsScenario& sc, const std::vector<attitude::Refe
     if (pointing && sum.switch_time_s < 0.0) sum.switch_time_s = t;
 
     Eigen::Vector3d m_req = Eigen::Vector3d::Zero();
+    Eigen::Vector3d tau_ideal = Eigen::Vector3d::Zero();
     if (sc.control) {
-      if (pointing) {
-        m_req = quaternionPdDipole(q_BO, w_BO_B, B_B, sc.pd_gains);
+      const Eigen::Vector3d w_fb = sc.pd_damp_inertial_rate ? Eigen::Vector3d(st.omega_BN_B) : w_BO_B;
+      Eigen::Vector3d tau_d = Eigen::Vector3d::Zero();
+      if (pointing && sc.pd_nadir_only) {
+        const Eigen::Vector3d n_B = st.q_BN * (-e.r_N.normalized());
+        Eigen::Vector3d w = w_fb;
+        w.z() *= sc.pd_nadir_yaw_damping;
+        tau_d = sc.pd_gains.k_e * 0.5 * Eigen::Vector3d::UnitZ().cross(n_B) - sc.pd_gains.k_w * w;
+      } else if (pointing) {
+        tau_d = quaternionPdTorque(q_BO, w_fb, sc.pd_gains);
+      }
+      if (pointing && sc.ideal_torque_pointing) {
+        tau_ideal = tau_d;
+      } else if (pointing) {
+        const double b2 = B_B.squaredNorm();
+        m_req = b2 > 0.0 ? Eigen::Vector3d(B_B.cross(tau_d) / b2) : Eigen::Vector3d::Zero();
       } else {
         const Eigen::Vector3d dB = k == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d((B_B - B_prev_B) / T);
         switch (sc.detumble_law) {
           case DetumbleLaw::kBdot: m_req = bdotDipole(dB, sc.detumble_gains.bdot_gain, m_max); break;
-          case DetumbleLaw::kBangBangBdot: m_req = bangBangBdotDipole(dB, sc.detumble_gains.bangbang_duty, m_max); break;
+          case DetumbleLaw::kBangBangBdot:
+            m_req = sc.detumble_gains.bangbang_normalized
+                        ? bangBangBdotDipoleNormalized(dB, sc.detumble_gains.bangbang_duty, m_max)
+                        : bangBangBdotDipole(dB, sc.detumble_gains.bangbang_duty, m_max);
+            break;
           case DetumbleLaw::kGyroFeedback: m_req = gyroFeedbackDipole(st.omega_BN_B, B_B, sc.detumble_gains.gyro_gain, m_max); break;
         }
       }
     }
     B_prev_B = B_B;
-    if (sc.control) m_req -= sc.dipole_compensation_B;
+    if (sc.control && !(pointing && sc.ideal_torque_pointing)) {
+      if (pointing && sc.dipole_estimator_time_s > 0.0) m_hat -= (T / sc.dipole_estimator_time_s) * m_req;
+      m_req -= (pointing && sc.dipole_estimator_time_s > 0.0) ? m_hat : sc.dipole_compensation_B;
+    }
     const MagnetorquerCommand cmd = mtq.command(m_req);
 
     AdcsSample s;
@@ -127,10 +176,16 @@ AdcsResult simulateAdcs(const AdcsScenario& sc, const std::vector<attitude::Refe
       const Eigen::Vector3d v = (1.0 - f) * e.v_N + f * e1.v_N;
       const Eigen::Vector3d Bb = x.q_BN * ((1.0 - f) * e.B_N + f * e1.B_N);
       attitude::BodyTorques tq;
-      tq.tau_ext_B = m_c.cross(Bb);
+      tq.tau_ext_B = m_c.cross(Bb) + tau_ideal;
       if (sc.gravity_gradient) tq.tau_ext_B += attitude::gravityGradientTorque(sc.inertia_B, x.q_BN, r, kMu);
       if (!sc.residual_dipole_B.isZero()) tq.tau_ext_B += residualDipoleTorque(sc.residual_dipole_B, Bb);
-      if (sc.aerodynamic) tq.tau_ext_B += aerodynamicTorque(density(r.norm() - kEarthRadius), sc.aero, x.q_BN * v);
+      if (sc.aerodynamic) {
+        const double rho = density(r.norm() - kEarthRadius);
+        tq.tau_ext_B += sc.aero.moving_cp_eq312a
+                            ? aerodynamicTorqueAt(rho, sc.aero.drag_area_m2, movingCentreOfPressure(sc.aero, x.omega_BN_B, ts),
+                                                  x.q_BN * v)
+                            : aerodynamicTorque(rho, sc.aero, x.q_BN * v);
+      }
       if (sc.solar_pressure)
         tq.tau_ext_B += solarRadiationTorque(sc.srp, x.q_BN * e.s_sun_N, e.sunlit_fraction, e.sun_distance_m / 1.495978707e11);
       return tq;
@@ -161,6 +216,7 @@ AdcsResult simulateAdcs(const AdcsScenario& sc, const std::vector<attitude::Refe
     sum.within5_after_first_orbit = static_cast<double>(in5) / n;
   }
   sum.kinetic_energy_change_J = body.kineticEnergy(st) - ke0;
+  sum.dipole_estimate_B = m_hat;
   return res;
 }
 

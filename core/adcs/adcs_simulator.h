@@ -68,6 +68,26 @@ struct AdcsScenario {
   bool solar_pressure = true;
   SrpParameters srp;
   bool control = true;                   // false: actuators off (disturbance-only runs)
+  // Pointing with an ideal 3-axis torquer (the PD torque applied as is, no
+  // magnetorquer, no power): the reference the magnetic loop is compared to.
+  bool ideal_torque_pointing = false;
+  // Damping on omega_BN_B (seed 001 Eq. 6.19 writes omega_B) instead of omega_BO_B.
+  bool pd_damp_inertial_rate = false;
+  // ogns's variant: point +z_B at nadir with yaw free. The proportional term
+  // acts on e = (z_B x n_B) / 2 (n_B the nadir unit vector in B; |e| =
+  // sin(angle)/2, the small-angle q_vec of the two tilt axes) instead of the
+  // full q_BO vector part, so no torque is asked about the pointing axis:
+  // tau_d = k_e e - k_w omega_BO (then the same magnetic projection).
+  bool pd_nadir_only = false;
+  // On-board residual-dipole estimate (ogns's addition; 0 = off): in pointing
+  // the compensation m_hat (starting at dipole_compensation_B) integrates the
+  // PD dipole, m_hat <- m_hat - (T / tau) m_pd, and the command is
+  // m_pd - m_hat. A constant body-fixed residual dipole makes the PD hold
+  // m_pd ~ -(m_r - m_hat) perpendicular to B; as B turns over the orbit every
+  // component is seen, so m_hat -> m_r (integral action on the dipole) [s].
+  double dipole_estimator_time_s = 0.0;
+  // Yaw-rate damping weight in the nadir-only law (1 = damp all of omega_BO).
+  double pd_nadir_yaw_damping = 1.0;
 };
 
 struct AdcsSample {
@@ -95,6 +115,7 @@ struct AdcsSummary {
   double within10_after_first_orbit = 0.0;
   double within5_after_first_orbit = 0.0;
   double control_work_J = 0.0;         // int tau_c . omega dt [J]
+  Eigen::Vector3d dipole_estimate_B = Eigen::Vector3d::Zero();  // final m_hat (estimator on) [A m^2]
   double kinetic_energy_change_J = 0.0;  // 1/2 w^T J w end - start [J]
 };
 
@@ -110,6 +131,17 @@ struct AdcsResult {
 using DensityFunction = double (*)(double height_m);
 AdcsResult simulateAdcs(const AdcsScenario& sc, const std::vector<attitude::ReferenceVectors>& env,
                         double orbital_period_s, DensityFunction density);
+
+// Environment at a finer spacing from a coarse table: `factor` samples per
+// coarse interval, linear interpolation of r, v, B, the Sun direction
+// (renormalised), sunlit fraction and distance (the time stamp advanced by the
+// fine spacing). Building the IGRF/Sun/shadow table is what dominates a run
+// (bench/RESULTS.md); at a 5 s coarse step in LEO the interpolation error is
+// < 3e-5 relative in r and B (chord of a 0.33 deg arc, field ~2n). The last
+// coarse sample is kept as the last fine one. Throws kInvalidArgument for
+// factor < 1 or fewer than 2 coarse samples.
+std::vector<attitude::ReferenceVectors> interpolateEnvironment(const std::vector<attitude::ReferenceVectors>& coarse,
+                                                               int factor);
 
 // Vallado Table 8-4 exponential atmosphere (core/orbit/exponential_atmosphere.h).
 double valladoDensity(double height_m);

@@ -34,21 +34,27 @@ AdcsScenario base() {
   return sc;
 }
 
-// Seed 001 Table 7.16 (l. 1762-1775). Table 7.15's initial conditions are lost
-// in the seed's text; the four cases here are ogns's reading of its words:
-// case 1 a low rate, cases 2-3 the limit rate about different axes from
-// different attitudes, case 4 as case 3 in a 15 deg inclination orbit.
-// Delta-t: time to |omega_BO| < 5 deg/s (Sec. 6.2); Delta-E: magnetorquer
-// electrical energy until then (P = |D| V^2/R per coil). Control period 2 s
-// (Sec. 7.3: "the 2 s used in detumbling"). A comparison, not a reproduction:
-// the test checks only that every controller detumbles within 3 orbits.
+// Seed 001 Table 7.16 (l. 1762-1775). Table 7.15 itself is an image lost in
+// the seed's text; its conditions are taken from the words of Sec. 7.2
+// (l. 1749): case 1 "one low rate for a quick assessment of the most probable
+// case" (no figure: 8 deg/s here, a guess), cases 2-3 "the established limit
+// rate magnitude" -- 30 deg/s, the only limit the seed establishes (Sec. 1.2,
+// l. 328: "stop tumbling from at least 30 deg/s") -- "with different
+// directions of rotation and different initial attitudes", case 4 a third
+// such direction and attitude in a 15 deg inclination orbit. Directions and attitudes are not given (ogns's
+// choice below). Delta-t: time to |omega_BO| < 5 deg/s (Sec. 6.2); Delta-E:
+// magnetorquer electrical energy until then (P = |D| V^2/R per coil; the
+// bang-bang B-dot normalised, controllers.h). Control period 2 s (Sec. 7.3:
+// "the 2 s used in detumbling"). A comparison, not a reproduction: the test
+// checks that B-dot and gyro feedback detumble within 3 orbits and that the
+// bang-bang draws the seed's 37-39 mW (its energy over its time) within 25 %.
 TEST(AdcsClosedLoopIntegration, DetumblingTable716) {
   OGNS_REQUIRE_SHARED("igrf/igrf14coeffs.txt");
   struct Case { Eigen::Vector3d w; Eigen::Vector3d rotvec; double incl; };
   const Case cases[] = {{Eigen::Vector3d(1, 1, 1).normalized() * 8.0 * kDeg, Eigen::Vector3d::Zero(), -1.0},
-                        {Eigen::Vector3d(0, 0, 1) * 20.0 * kDeg, Eigen::Vector3d(0.3, 0.0, 0.0), -1.0},
-                        {Eigen::Vector3d(1, -1, 0.5).normalized() * 20.0 * kDeg, Eigen::Vector3d(0, 1.0, 0.5), -1.0},
-                        {Eigen::Vector3d(1, -1, 0.5).normalized() * 20.0 * kDeg, Eigen::Vector3d(0, 1.0, 0.5), 15.0 * kDeg}};
+                        {Eigen::Vector3d(0, 0, 1) * 30.0 * kDeg, Eigen::Vector3d(0.3, 0.0, 0.0), -1.0},
+                        {Eigen::Vector3d(1, -1, 0.5).normalized() * 30.0 * kDeg, Eigen::Vector3d(0, 1.0, 0.5), -1.0},
+                        {Eigen::Vector3d(0.5, 1, -1).normalized() * 30.0 * kDeg, Eigen::Vector3d(-0.5, 0.0, 1.0), 15.0 * kDeg}};
   const double seed_dt[4][3] = {{217, 1006, 230}, {17182, 2094, 7170}, {390, 4030, 392}, {332, 2255, 313}};
   const double seed_dE[4][3] = {{50, 38, 47}, {774, 82, 485}, {161, 150, 133}, {132, 84, 105}};
   const char* names[3] = {"B-dot", "bang-bang", "gyro"};
@@ -69,6 +75,10 @@ TEST(AdcsClosedLoopIntegration, DetumblingTable716) {
       if (l != 1) {  // bang-bang at D = 0.1 may need more than the 4-orbit span (reported as -1)
         EXPECT_GT(r.summary.detumble_time_s, 0.0) << "case " << c + 1 << " " << names[l];
         EXPECT_LT(r.summary.detumble_time_s, 3.0 * E.orbital_period_s) << "case " << c + 1 << " " << names[l];
+      } else {
+        const double p = r.summary.total_energy_J / (static_cast<double>(E.env.size() - 1) * 2.0);
+        std::printf("     bang-bang mean power %.1f mW (seed 37-39 mW)\n", 1e3 * p);
+        EXPECT_NEAR(p, 0.038, 0.25 * 0.038);
       }
     }
   }
@@ -102,18 +112,73 @@ TEST(AdcsClosedLoopIntegration, NadirPointingSec73) {
       const std::size_t end = all.find(';', pos);
       const std::string item = all.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
       AdcsScenario t = sc;
-      if (std::getenv("OGNS_ADCS_NODIST")) {
-        t.residual_dipole_B.setZero();
-        t.aerodynamic = t.solar_pressure = t.gravity_gradient = false;
+      if (const char* d = std::getenv("OGNS_ADCS_DIST")) {  // subset of "gg,aero,res,srp" to keep
+        const std::string ds(d);
+        if (ds.find("res") == std::string::npos) t.residual_dipole_B.setZero();
+        t.aerodynamic = ds.find("aero") != std::string::npos;
+        t.solar_pressure = ds.find("srp") != std::string::npos;
+        t.gravity_gradient = ds.find("gg") != std::string::npos;
       }
       std::sscanf(item.c_str(), "%lf,%lf", &t.pd_gains.k_e, &t.pd_gains.k_w);
-      printPointing(item.c_str(), simulateAdcs(t, E.env, E.orbital_period_s, valladoDensity).summary);
+      if (std::getenv("OGNS_ADCS_CP312")) t.aero.moving_cp_eq312a = true;
+      if (std::getenv("OGNS_ADCS_IDEAL")) t.ideal_torque_pointing = true;
+      if (std::getenv("OGNS_ADCS_WBN")) t.pd_damp_inertial_rate = true;
+      if (std::getenv("OGNS_ADCS_NADIR")) t.pd_nadir_only = true;
+      if (const char* c = std::getenv("OGNS_ADCS_EST")) t.dipole_estimator_time_s = std::atof(c);
+      if (const char* y = std::getenv("OGNS_ADCS_YAWD")) t.pd_nadir_yaw_damping = std::atof(y);
+      if (const char* c = std::getenv("OGNS_ADCS_COMP")) t.dipole_compensation_B = std::atof(c) * t.residual_dipole_B;
+      const AdcsResult rr = simulateAdcs(t, E.env, E.orbital_period_s, valladoDensity);
+      printPointing(item.c_str(), rr.summary);
+      std::printf("  dipole estimate %.4f %.4f %.4f mA m^2\n", 1e3 * rr.summary.dipole_estimate_B.x(),
+                  1e3 * rr.summary.dipole_estimate_B.y(), 1e3 * rr.summary.dipole_estimate_B.z());
+      if (std::getenv("OGNS_ADCS_TRACE"))
+        for (std::size_t k = 0; k < rr.samples.size(); k += 600)
+          std::printf("  t %6.0f  nadir %6.1f deg  att %6.1f deg  |w_BO| %.3f deg/s  P %.1f mW\n", rr.samples[k].t_s,
+                      rr.samples[k].nadir_error_rad / kDeg, rr.samples[k].attitude_error_rad / kDeg,
+                      rr.samples[k].omega_BO_B.norm() / kDeg, 1e3 * rr.samples[k].power_W);
       if (end == std::string::npos) break;
       pos = end + 1;
     }
   }
   const AdcsResult r = simulateAdcs(sc, E.env, E.orbital_period_s, valladoDensity);
   printPointing("ogns default PD", r.summary);
+  // The same PD law with an ideal 3-axis torquer (no magnetic projection) at
+  // k_e 1e-5, k_w 3e-4 holds nadir against every disturbance: the law, its
+  // signs and the LVLH frame are right; the magnetorquer loop is what fails
+  // (bench/RESULTS.md). Tolerance: >= 95 % within 10 deg (ogns's own goal).
+  AdcsScenario ideal = sc;
+  ideal.ideal_torque_pointing = true;
+  ideal.pd_gains = {1e-5, 3e-4};
+  const AdcsSummary si = simulateAdcs(ideal, E.env, E.orbital_period_s, valladoDensity).summary;
+  printPointing("ideal torquer PD 1e-5,3e-4", si);
+  EXPECT_GE(si.within10_after_first_orbit, 0.95);
+  // ogns's own tuning on the same hardware (bench/RESULTS.md): point +z_B at
+  // nadir with yaw free (pd_nadir_only), magnetic projection as the seed.
+  // (a) residual dipole known and subtracted (calibrated on ground): k_e 3e-8,
+  //     k_w 1e-5. Goal of issue 15: >= 95 % within 10 deg after orbit 1 at
+  //     no more than the seed's 10.5 mW mean -- asserted.
+  AdcsScenario known = sc;
+  known.pd_nadir_only = true;
+  known.pd_gains = {3e-8, 1e-5};
+  known.dipole_compensation_B = known.residual_dipole_B;
+  const AdcsSummary sk = simulateAdcs(known, E.env, E.orbital_period_s, valladoDensity).summary;
+  printPointing("ogns nadir-only PD 3e-8,1e-5, residual dipole known", sk);
+  EXPECT_GE(sk.within10_after_first_orbit, 0.95);
+  EXPECT_LE(sk.mean_power_W, 10.5e-3);
+  // (b) residual dipole unknown, learnt on board (dipole_estimator_time_s
+  //     700 s, from zero): k_e 1e-7, k_w 3e-5. Asserted: the estimate
+  //     converges to the true 5 mA m^2 within 2 %, and >= 85 % within 10 deg
+  //     (measured 90.6 %; the landscape is sensitive to gains, see RESULTS).
+  AdcsScenario learnt = sc;
+  learnt.pd_nadir_only = true;
+  learnt.pd_gains = {1e-7, 3e-5};
+  learnt.dipole_estimator_time_s = 700.0;
+  const AdcsSummary sl = simulateAdcs(learnt, E.env, E.orbital_period_s, valladoDensity).summary;
+  printPointing("ogns nadir-only PD 1e-7,3e-5, residual dipole learnt on board (700 s)", sl);
+  std::printf("  learnt dipole %.4f %.4f %.4f mA m^2 (true 5, 0, 0)\n", 1e3 * sl.dipole_estimate_B.x(),
+              1e3 * sl.dipole_estimate_B.y(), 1e3 * sl.dipole_estimate_B.z());
+  EXPECT_LT((sl.dipole_estimate_B - sc.residual_dipole_B).norm(), 0.02 * sc.residual_dipole_B.norm());
+  EXPECT_GE(sl.within10_after_first_orbit, 0.85);
   // Not reached: the seed's figures (see bench/RESULTS.md). Checked here: the
   // energy bookkeeping (mean power x span = energy; peak <= 3 coils at 0.8).
   const double span = static_cast<double>(E.env.size() - 1) * 0.5;
