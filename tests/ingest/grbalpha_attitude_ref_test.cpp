@@ -330,6 +330,15 @@ std::optional<Quaternion> quest(const Eigen::Vector3d& b, const Eigen::Vector3d&
   return solveWahba(WahbaMethod::kQuest, {{b, B_N, a_mag}, {s, s_N, a_sun}}).q_BN;
 }
 
+// Our model vectors at sample k (always sunlit: the pass is in daylight).
+ReferenceVectors passReference(const Pass& p, std::size_t k) {
+  ReferenceVectors r;
+  r.t = p.rows[k].t;
+  r.B_N = p.B_N[k];
+  r.s_sun_N = p.s_N[k];
+  return r;
+}
+
 // Why the gyro-less MEKF was 99 deg from QUEST (it is not a sign or frame
 // error: the synthetic twin below, same times and geometry, tracks the
 // truth), and what fixes it:
@@ -371,10 +380,7 @@ TEST(GrbalphaAttitudeRef, GyrolessMekfFollowsTheSingleFrameSolutions) {
       s.s_fss_B = sv.s_B;
       q_quest.back() = quest(p.rows[k].mag_meas_B, p.B_N[k], sv.s_B, p.s_N[k], g);
     }
-    ReferenceVectors r;
-    r.t = s.t;
-    r.B_N = p.B_N[k];
-    r.s_sun_N = p.s_N[k];
+    const ReferenceVectors r = passReference(p, k);
     samples.push_back(s);
     refs.push_back(r);
   }
@@ -429,10 +435,7 @@ TEST(GrbalphaAttitudeRef, GyrolessMekfSyntheticTwinTracksTheTruth) {
     s.t = p.rows[k].t;
     s.B_meas_B = noisy(q * p.B_N[k], 1.0 * kDeg);
     s.s_fss_B = noisy(q * p.s_N[k], g.sun_sigma_deg * kDeg);
-    ReferenceVectors r;
-    r.t = s.t;
-    r.B_N = p.B_N[k];
-    r.s_sun_N = p.s_N[k];
+    const ReferenceVectors r = passReference(p, k);
     samples.push_back(s);
     refs.push_back(r);
     truth.push_back(q);
