@@ -4,9 +4,9 @@
 
 #include <Eigen/LU>
 
-#include "core/attitude/estimator_inputs.h"
 #include "core/attitude/filter_initialization.h"
 #include "core/attitude/gyro_error_propagation.h"
+#include "core/attitude/sequential_estimate.h"
 
 namespace ogns::attitude {
 
@@ -126,7 +126,7 @@ struct Ekf {
 
 Gt1EkfResult runGt1Ekf(const std::vector<TelemetrySample>& samples, const std::vector<ReferenceVectors>& refs,
                        const Gt1EkfConfig& cfg) {
-  checkAlignedIncreasing(samples, refs);
+  checkSequentialInputs(samples, refs, cfg.css.size(), "GT-1 EKF");
   Gt1EkfResult out;
   out.estimates.reserve(samples.size());
   out.first_valid = samples.size();

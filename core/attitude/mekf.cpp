@@ -7,10 +7,11 @@
 
 #include <Eigen/LU>
 
-#include "core/attitude/estimator_inputs.h"
 #include "core/attitude/filter_initialization.h"
 #include "core/attitude/gyro_error_propagation.h"
 #include "core/attitude/mekf_covariance_step.h"
+#include "core/attitude/sequential_estimate.h"
+#include "core/attitude/sun_vector_estimate.h"
 #include "core/error.h"
 
 namespace ogns::attitude {
@@ -47,19 +48,17 @@ double cssLitThreshold(const CoarseSunSensor& c) {
   return std::max(3.0 * c.noise_sigma, 0.5 * c.scale * std::max(0.0, std::cos(c.fov_half_angle_rad)));
 }
 
-// Seed 001 Eq. 4.14 generalised to any normals: S = sum_j (i_j / i0_j) n_j,
-// normalised (for the +-X, +-Y, +Z faces this is the face difference).
+// Seed 001 Eq. 4.14 (sun_vector_estimate.h sunVectorFaceSum) over the faces
+// above the lit threshold.
 std::optional<Eigen::Vector3d> seed001SunVector(const std::vector<CoarseSunSensor>& css,
                                                 const std::vector<std::optional<double>>& y) {
-  Eigen::Vector3d s = Eigen::Vector3d::Zero();
-  int lit = 0;
+  std::vector<std::optional<double>> lit(css.size());
   for (std::size_t j = 0; j < css.size() && j < y.size(); ++j) {
-    if (!y[j] || !(*y[j] > cssLitThreshold(css[j]))) continue;
-    s += (*y[j] / css[j].scale) * css[j].n_B;
-    ++lit;
+    if (y[j] && *y[j] > cssLitThreshold(css[j])) lit[j] = y[j];
   }
-  if (lit == 0 || !(s.norm() > 0.0)) return std::nullopt;
-  return s.normalized();
+  const SunVectorEstimate s = sunVectorFaceSum(css, lit);
+  if (!s.valid) return std::nullopt;
+  return s.s_B;
 }
 
 template <int N>
@@ -431,7 +430,8 @@ MekfResult run(const std::vector<TelemetrySample>& samples, const std::vector<Re
 
 void checkInputs(const std::vector<TelemetrySample>& samples, const std::vector<ReferenceVectors>& refs,
                  const MekfConfig& cfg) {
-  checkAlignedIncreasing(samples, refs);
+  checkSequentialInputs(samples, refs,
+                        cfg.css_use == CssUse::kNone ? std::nullopt : std::optional<std::size_t>(cfg.css.size()), "MEKF");
   if (cfg.estimate_css_scale && cfg.css.size() > 6) {
     throw Error(ErrorCode::kInvalidArgument, "CSS scale estimation supports at most 6 sensors",
                 {.field = "estimate_css_scale", .expected = "<= 6", .got = std::to_string(cfg.css.size())});

@@ -38,7 +38,7 @@ SampleVectors sampleVectors(const TelemetrySample& s, const ReferenceVectors& re
 }
 
 void checkSequentialInputs(const std::vector<TelemetrySample>& samples, const std::vector<ReferenceVectors>& refs,
-                           std::size_t css_count, const char* estimator) {
+                           std::optional<std::size_t> css_count, const char* estimator) {
   if (samples.size() != refs.size()) {
     throw Error(
         ErrorCode::kInvalidArgument,
@@ -52,10 +52,10 @@ void checkSequentialInputs(const std::vector<TelemetrySample>& samples, const st
                   std::string(estimator) + ": reference vectors are not at the telemetry time",
                   ErrorContext{"", 0, 0, field, samples[k].t.toIso8601(), refs[k].t.toIso8601()});
     }
-    if (!samples[k].css.empty() && samples[k].css.size() != css_count) {
+    if (css_count && !samples[k].css.empty() && samples[k].css.size() != *css_count) {
       throw Error(ErrorCode::kInvalidArgument,
                   std::string(estimator) + ": CSS outputs do not match the configured coarse sun sensors",
-                  ErrorContext{"", 0, 0, "samples[" + std::to_string(k) + "].css", std::to_string(css_count),
+                  ErrorContext{"", 0, 0, "samples[" + std::to_string(k) + "].css", std::to_string(*css_count),
                                std::to_string(samples[k].css.size())});
     }
     if (k > 0 && !((samples[k].t - samples[k - 1].t).toSeconds() > 0.0)) {

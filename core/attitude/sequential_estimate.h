@@ -62,10 +62,12 @@ struct SampleVectors {
 
 SampleVectors sampleVectors(const TelemetrySample& s, const ReferenceVectors& ref, const AttitudeSensorSetup& setup);
 
-// Throws ogns::Error (kInvalidArgument) naming the estimator and the index
-// when the sizes differ, the times are not aligned or not increasing, or a
-// sample's CSS outputs do not match the configured sensors (css_count).
+// The input check of every sequential estimator (EQUEST, ECF, MEKF, GT-1
+// EKF): throws ogns::Error (kInvalidArgument) naming the estimator and the
+// index when the sizes differ, refs[i] is not at samples[i]'s time (1 us),
+// the times do not increase strictly, or a sample's CSS outputs do not match
+// the configured sensors (css_count; std::nullopt: the estimator reads no CSS).
 void checkSequentialInputs(const std::vector<TelemetrySample>& samples, const std::vector<ReferenceVectors>& refs,
-                           std::size_t css_count, const char* estimator);
+                           std::optional<std::size_t> css_count, const char* estimator);
 
 }  // namespace ogns::attitude
