@@ -156,7 +156,15 @@ CssCalibrationFit fitCssSunFieldAngle(const std::vector<CoarseSunSensor>& sensor
     for (const auto& x : r.residual_rad) {
       s += x ? (*x) * (*x) : options.invalid_penalty_rad * options.invalid_penalty_rad;
     }
-    return s / static_cast<double>(std::max<std::size_t>(1, samples.size()));
+    const double nn = static_cast<double>(std::max<std::size_t>(1, samples.size()));
+    double prior = 0.0;
+    for (std::size_t j = 0; j < nk && options.prior_sigma_log_scale > 0.0; ++j) {
+      prior += std::pow(p(static_cast<Eigen::Index>(j)) / options.prior_sigma_log_scale, 2);
+    }
+    for (std::size_t j = 0; j < nc && options.prior_sigma_offset > 0.0; ++j) {
+      prior += std::pow(p(static_cast<Eigen::Index>(nk + j)) / options.prior_sigma_offset, 2);
+    }
+    return s / nn + options.prior_residual_sigma_rad * options.prior_residual_sigma_rad / nn * prior;
   };
   CssCalibrationFit fit;
   if (n == 0) {

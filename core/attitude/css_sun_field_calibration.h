@@ -53,6 +53,14 @@ struct CssCalibrationOptions {
   double invalid_penalty_rad = 1.0;   // residual of a sample without a Sun vector [rad]
   int max_evaluations = 20000;        // Nelder-Mead cost evaluations
   double tolerance = 1e-10;           // stop when the simplex's cost spread is below this [rad^2]
+  // Optional Gaussian prior on the fitted parameters (a ridge that keeps 10
+  // parameters on a few hundred samples from fitting noise; choose its width
+  // by cross-validation): the cost becomes
+  //   mean(r_k^2) + (sigma_r^2 / N) [sum_j (log k_j / sigma_k)^2 + sum_j (c_j / sigma_c)^2]
+  // (the MAP cost divided by N / sigma_r^2). 0 = no prior on that group.
+  double prior_sigma_log_scale = 0.0;  // sigma_k [-] (log of the scale)
+  double prior_sigma_offset = 0.0;     // sigma_c [sensor unit]
+  double prior_residual_sigma_rad = 0.25;  // sigma_r [rad] (~15 deg: the calibrated residual)
 };
 
 // One sample of the attitude-independent check.

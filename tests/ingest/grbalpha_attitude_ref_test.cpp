@@ -282,6 +282,52 @@ TEST(GrbalphaAttitudeRef, SingleFrameSolversOnThePass) {
 
 }
 
+// The calibration with a prior (ridge) on the scales and offsets, its width
+// chosen by two-fold cross-validation (fit on one half of the pass, score on
+// the other, both ways; the halves are 2.5 min each, so this is also a test
+// of how far a 5-minute calibration carries). Printed: the held-out RMS per
+// width (measured 2026-12-21: none 27.7 deg, widths 1 / 0.3 / 0.1: 31.7 /
+// 31.1 / 31.3 deg, so the prior does not help: the held-out error is not
+// over-fitting but a calibration that changes over the pass, the albedo
+// following the tumble). Asserted: every held-out sample keeps a Sun vector
+// under every prior, and the whole-pass fit at the chosen width stays at
+// the unregularised in-sample level (< 15 deg RMS).
+TEST(GrbalphaAttitudeRef, CalibrationPriorByCrossValidation) {
+  REQUIRE_GRBALPHA();
+  const Pass& p = pass();
+  const std::vector<CoarseSunSensor> faces = grbalphaFaces();
+  const std::size_t n = p.check.size();
+  const std::vector<SunFieldSample> first(p.check.begin(), p.check.begin() + static_cast<long>(n / 2));
+  const std::vector<SunFieldSample> second(p.check.begin() + static_cast<long>(n / 2), p.check.end());
+  double best_rms = 1e9, best_width = 0.0;
+  for (double width : {0.0, 1.0, 0.3, 0.1}) {  // 0: no prior; else sigma_k = 0.3 w, sigma_c = 0.15 w
+    CssCalibrationOptions o;
+    o.prior_sigma_log_scale = 0.3 * width;
+    o.prior_sigma_offset = 0.15 * width;
+    const SunFieldResiduals a = sunFieldResiduals(faces, second, fitCssSunFieldAngle(faces, first, {}, o).calibration, o);
+    const SunFieldResiduals b = sunFieldResiduals(faces, first, fitCssSunFieldAngle(faces, second, {}, o).calibration, o);
+    const double held = std::sqrt((a.rms_rad * a.rms_rad * static_cast<double>(a.valid) +
+                                   b.rms_rad * b.rms_rad * static_cast<double>(b.valid)) /
+                                  static_cast<double>(a.valid + b.valid));
+    std::printf("GRBAlpha CSS calibration, prior width %.1f (sigma log k %.2f, sigma c %.3f): held-out RMS %.2f deg "
+                "(2nd half %.2f, 1st half %.2f; valid %zu + %zu)\n",
+                width, o.prior_sigma_log_scale, o.prior_sigma_offset, held / kDeg, a.rms_rad / kDeg, b.rms_rad / kDeg,
+                a.valid, b.valid);
+    EXPECT_EQ(a.valid + b.valid, n) << width;
+    if (held < best_rms) {
+      best_rms = held;
+      best_width = width;
+    }
+  }
+  CssCalibrationOptions o;
+  o.prior_sigma_log_scale = 0.3 * best_width;
+  o.prior_sigma_offset = 0.15 * best_width;
+  const CssCalibrationFit all = fitCssSunFieldAngle(faces, p.check, {}, o);
+  std::printf("  chosen width %.1f: held-out RMS %.2f deg; fitted on the whole pass: bias %.2f RMS %.2f deg\n", best_width,
+              best_rms / kDeg, all.residuals.bias_rad / kDeg, all.residuals.rms_rad / kDeg);
+  EXPECT_LT(all.residuals.rms_rad, 15.0 * kDeg);
+}
+
 // The gyro-less MEKF on the pass (rate as a state, random-walk model;
 // magnetometer direction; the calibrated CSS Sun vector as a vector
 // measurement) against QUEST on the same vectors.
