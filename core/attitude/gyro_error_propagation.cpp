@@ -19,11 +19,12 @@ ErrorStepMatrices errorStepMatrices(const Eigen::Vector3d& omega_hat_B, double d
   double c1, c2, c3, c4, c5;
   if (x < 0.1) {
     const double x2 = x * x, x4 = x2 * x2;
-    c1 = dt * (1.0 - x2 / 6.0 + x4 / 120.0);                    // sin x / w
-    c2 = dt2 * (0.5 - x2 / 24.0 + x4 / 720.0);                  // (1 - cos x) / w^2
-    c3 = dt3 * (1.0 / 6.0 - x2 / 120.0 + x4 / 5040.0);          // (x - sin x) / w^3
-    c4 = dt4 * (1.0 / 24.0 - x2 / 720.0 + x4 / 40320.0);        // (x^2/2 + cos x - 1) / w^4
-    c5 = dt5 * (1.0 / 60.0 - x2 / 2520.0 + x4 / 181440.0);      // (x^3/3 + 2 sin x - 2x) / w^5
+    // (multiplications by the constant reciprocals: no division per step)
+    c1 = dt * (1.0 - x2 * (1.0 / 6.0) + x4 * (1.0 / 120.0));                   // sin x / w
+    c2 = dt2 * (0.5 - x2 * (1.0 / 24.0) + x4 * (1.0 / 720.0));                 // (1 - cos x) / w^2
+    c3 = dt3 * (1.0 / 6.0 - x2 * (1.0 / 120.0) + x4 * (1.0 / 5040.0));         // (x - sin x) / w^3
+    c4 = dt4 * (1.0 / 24.0 - x2 * (1.0 / 720.0) + x4 * (1.0 / 40320.0));       // (x^2/2 + cos x - 1) / w^4
+    c5 = dt5 * (1.0 / 60.0 - x2 * (1.0 / 2520.0) + x4 * (1.0 / 181440.0));     // (x^3/3 + 2 sin x - 2x) / w^5
   } else {
     const double s = std::sin(x), c = std::cos(x);
     const double w2 = w * w, w3 = w2 * w;
@@ -57,7 +58,7 @@ ErrorStepMatrices errorStepMatrices(const Eigen::Vector3d& omega_hat_B, double d
   block(1.0, -c1, c2, m.Phi.topLeftCorner<3, 3>());
   block(sign * dt, -sign * c2, sign * c3, m.Phi.topRightCorner<3, 3>());
   const double qv = sigma_v * sigma_v, qu = sigma_u * sigma_u;
-  block(qv * dt + qu * dt3 / 3.0, 0.0, qu * c5, m.Q.topLeftCorner<3, 3>());
+  block(qv * dt + qu * dt3 * (1.0 / 3.0), 0.0, qu * c5, m.Q.topLeftCorner<3, 3>());
   block(sign * qu * 0.5 * dt2, -sign * qu * c3, sign * qu * c4, m.Q.topRightCorner<3, 3>());
   m.Q.bottomLeftCorner<3, 3>() = m.Q.topRightCorner<3, 3>().transpose();
   m.Q.bottomRightCorner<3, 3>() = qu * dt * Eigen::Matrix3d::Identity();

@@ -45,12 +45,13 @@ void checkSequentialInputs(const std::vector<TelemetrySample>& samples, const st
         std::string(estimator) + ": telemetry and reference vectors must be aligned (same size)",
         ErrorContext{"", 0, 0, "reference_vectors", std::to_string(samples.size()), std::to_string(refs.size())});
   }
+  // (the field name is built only for an error: this loop runs per sample)
+  auto field = [](std::size_t k) { return "samples[" + std::to_string(k) + "].t"; };
   for (std::size_t k = 0; k < samples.size(); ++k) {
-    const std::string field = "samples[" + std::to_string(k) + "].t";
     if (std::abs((refs[k].t - samples[k].t).toSeconds()) > 1e-6) {
       throw Error(ErrorCode::kInvalidArgument,
                   std::string(estimator) + ": reference vectors are not at the telemetry time",
-                  ErrorContext{"", 0, 0, field, samples[k].t.toIso8601(), refs[k].t.toIso8601()});
+                  ErrorContext{"", 0, 0, field(k), samples[k].t.toIso8601(), refs[k].t.toIso8601()});
     }
     if (css_count && !samples[k].css.empty() && samples[k].css.size() != *css_count) {
       throw Error(ErrorCode::kInvalidArgument,
@@ -60,7 +61,7 @@ void checkSequentialInputs(const std::vector<TelemetrySample>& samples, const st
     }
     if (k > 0 && !((samples[k].t - samples[k - 1].t).toSeconds() > 0.0)) {
       throw Error(ErrorCode::kInvalidArgument, std::string(estimator) + ": telemetry times must increase strictly",
-                  ErrorContext{"", 0, 0, field, "> " + samples[k - 1].t.toIso8601(), samples[k].t.toIso8601()});
+                  ErrorContext{"", 0, 0, field(k), "> " + samples[k - 1].t.toIso8601(), samples[k].t.toIso8601()});
     }
   }
 }
