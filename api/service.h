@@ -75,5 +75,6 @@ void addFlybyRoutes(Router& r, ServiceContext& ctx);
 void addScheduleRoutes(Router& r, ServiceContext& ctx);
 void addAttitudeRunRoutes(Router& r, ServiceContext& ctx);   // /v1/attitude-runs
 void addReprocessingRoutes(Router& r, ServiceContext& ctx);  // /v1/reprocessing
+void addDashboardRoutes(Router& r, ServiceContext& ctx);     // /v1/whoami, satellite track, OD run errors (web/)
 
 }  // namespace ogns::api

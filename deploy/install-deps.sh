@@ -31,6 +31,8 @@ pkgs=(
   prometheus
   # libFuzzer targets (make fuzz-build)
   clang libclang-rt-dev
+  # the dashboard's end-to-end test (tests/browser): headless Chromium, driven by playwright-core from web/
+  chromium
 )
 
 missing=()
@@ -54,9 +56,27 @@ npm_clients() {
   (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error)
 }
 
+# The dashboard's vendored libraries (d3-geo, topojson-client, world-atlas,
+# uPlot: copied into the served directory at build time) and playwright-core
+# for its browser test, pinned by web/package-lock.json. Without npm the
+# dashboard is served without its maps and plots and the browser test skips.
+npm_web() {
+  local dir
+  dir="$(cd "$(dirname "$0")/.." && pwd)/web"
+  # npm ci writes node_modules/.package-lock.json: newer than the lockfile = up to date.
+  if [ "$dir/node_modules/.package-lock.json" -nt "$dir/package-lock.json" ]; then return 0; fi
+  if ! command -v npm >/dev/null; then
+    echo "install-deps: npm missing: the dashboard's maps and plots and its browser test (web/) are unavailable"
+    return 0
+  fi
+  echo "install-deps: npm ci in web/ (the dashboard's libraries and playwright-core)"
+  (cd "$dir" && npm ci --no-audit --no-fund --loglevel=error)
+}
+
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#pkgs[@]} packages present"
   npm_clients
+  npm_web
   exit 0
 fi
 
@@ -67,4 +87,5 @@ export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 npm_clients
+npm_web
 echo "install-deps: done"

@@ -17,6 +17,7 @@
 #include "server/http_server.h"
 #include "server/job_workers.h"
 #include "server/server_config.h"
+#include "server/static_files.h"
 #include "storage/database.h"
 #include "storage/job_store.h"
 
@@ -40,6 +41,18 @@ void ensureParentDir(const std::string& path) {
   std::error_code ec;
   std::filesystem::create_directories(p.parent_path(), ec);
   if (ec) throw Error(ErrorCode::kIo, "cannot create directory '" + p.parent_path().string() + "': " + ec.message());
+}
+
+// The dashboard's directory (server_config.h, web_dir): the configured one,
+// else next to the binary (build tree), else the install's share/ogns/web.
+std::string resolveWebDir(const std::string& configured) {
+  if (configured == "off") return {};
+  if (!configured.empty()) return configured;
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return {};
+  const std::filesystem::path bin = exe.parent_path();
+  return StaticFiles::find({bin / "web", bin.parent_path() / "share" / "ogns" / "web"}).string();
 }
 
 void runServe(const ServeFlags& f, const CLI::App& cmd) {
@@ -85,13 +98,25 @@ void runServe(const ServeFlags& f, const CLI::App& cmd) {
   JobWorkers workers(service.context(), registry, c.job_workers);
   c.http.upload_dir = c.upload_dir;  // uploads (POST /v1/files) are spooled there
   c.http.upload_limit = c.upload_limit_bytes;
+  c.http.web_dir = resolveWebDir(c.web_dir);
+  if (c.http.web_dir.empty() && c.web_dir != "off") {
+    spdlog::warn("dashboard not served: no web/ directory next to the binary or in ../share/ogns/web "
+                 "(build the 'ogns_web' target, or set web_dir / OGNS_WEB_DIR)");
+  }
   HttpServer server(c.http, service);
   const unsigned short port = server.bind();
   spdlog::info("ogns {} ({}) serving on http://{}:{}; database {} (schema {}); {} job worker(s)", OGNS_VERSION,
                OGNS_GIT_COMMIT, c.http.address, port, c.db_path, schema, c.job_workers);
   spdlog::info("configuration: {}", toJson(c).dump());
+  if (!c.http.web_dir.empty()) {
+    spdlog::info("dashboard at http://{}:{}/ (files from {})", c.http.address, port, c.http.web_dir);
+  }
   if (demo.loaded) {
     std::printf("%s\n", demoInstructions(demo, "http://" + c.http.address + ":" + std::to_string(port)).c_str());
+    if (!c.http.web_dir.empty()) {
+      std::printf("the dashboard: open http://%s:%u/ and sign in with that token\n", c.http.address.c_str(),
+                  static_cast<unsigned>(port));
+    }
     std::fflush(stdout);
   }
   workers.start();

@@ -23,6 +23,7 @@
 
 #include "api/error_mapping.h"
 #include "core/error.h"
+#include "server/static_files.h"
 
 namespace ogns::server {
 
@@ -38,6 +39,7 @@ class Session;
 struct Shared {
   Shared(HttpServerConfig c, const api::Service& s)
       : config(std::move(c)), service(s), blocking_work(net::make_work_guard(blocking_pool)) {
+    if (!config.web_dir.empty()) web = StaticFiles::load(config.web_dir);
     for (int i = 0; i < std::max(1, config.blocking_threads); ++i) {
       blocking_threads.emplace_back([this] {
         // Lower priority than the I/O threads (Linux: per-thread nice value),
@@ -53,6 +55,7 @@ struct Shared {
   }
   HttpServerConfig config;
   const api::Service& service;
+  StaticFiles web;  // the dashboard (empty: not served)
   net::io_context blocking_pool;  // handlers of blocking routes
   net::executor_work_guard<net::io_context::executor_type> blocking_work;
   std::vector<std::thread> blocking_threads;
@@ -251,6 +254,10 @@ class Session : public std::enable_shared_from_this<Session> {
     const auto& req = parser_->get();
     bool ok = true;
     api::Request areq = toApiRequest(req, ok);
+    if (ok && !shared_.web.empty() && (req.method() == http::verb::get || req.method() == http::verb::head) &&
+        StaticFiles::isStaticPath(areq.path)) {
+      return write(serveStatic(areq), req.version(), req.keep_alive(), req.method() == http::verb::head);
+    }
     const api::RouteInfo* route = ok ? shared_.service.router().match(areq.method, areq.path) : nullptr;
     if (route && route->blocking) {
       return handleBlocking(std::move(areq), ok, req.version(), req.keep_alive(), req.method() == http::verb::head);
@@ -289,6 +296,15 @@ class Session : public std::enable_shared_from_this<Session> {
       spdlog::debug("{} {} {} {:.2f} ms", method, path, aresp.status, ms);
     }
     return aresp;
+  }
+
+  // A dashboard file (server/static_files.h); counted in the metrics under "(dashboard)".
+  api::Response serveStatic(const api::Request& areq) {
+    const auto t0 = std::chrono::steady_clock::now();
+    api::Response r = shared_.web.respond(areq.path, areq.header("if-none-match"));
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    shared_.service.context().metrics.recordRequest(areq.method, "(dashboard)", r.status, s);
+    return r;
   }
 
   void writeError(int status, const std::string& code, const std::string& message) {

@@ -42,6 +42,11 @@ struct HttpServerConfig {
   std::string upload_dir = "var/uploads";
   std::size_t upload_limit = 512ull << 20;              // bytes
   std::chrono::milliseconds upload_timeout{600'000};    // body of one upload
+  // The operator dashboard (web/, server/static_files.h): the directory of
+  // its files, read once by the constructor and served at / for GET and
+  // HEAD on every path outside /v1/ and /metrics. Empty = no dashboard
+  // (those paths answer the API's JSON 404).
+  std::string web_dir;
 };
 
 class HttpServer {

@@ -44,6 +44,7 @@ void applyConfigJson(ServerConfig& c, const Json& j, const std::string& source) 
     else if (k == "log_level") c.log_level = get<std::string>(v, k, source);
     else if (k == "job_workers") c.job_workers = get<int>(v, k, source);
     else if (k == "upload_dir") c.upload_dir = get<std::string>(v, k, source);
+    else if (k == "web_dir") c.web_dir = get<std::string>(v, k, source);
     else if (k == "upload_limit_mb") c.upload_limit_bytes = get<std::size_t>(v, k, source) << 20;
     else if (k == "header_limit_bytes") c.http.header_limit = get<std::size_t>(v, k, source);
     else if (k == "read_timeout_ms") c.http.read_timeout = std::chrono::milliseconds(get<long>(v, k, source));
@@ -88,6 +89,7 @@ void applyEnvironment(ServerConfig& c) {
   if (const char* v = std::getenv("OGNS_WORKERS")) c.job_workers = parseIntEnv("OGNS_WORKERS", v, 0, 64);
   if (const char* v = std::getenv("OGNS_LOG_LEVEL")) c.log_level = v;
   if (const char* v = std::getenv("OGNS_UPLOAD_DIR")) c.upload_dir = v;
+  if (const char* v = std::getenv("OGNS_WEB_DIR")) c.web_dir = v;
   if (const char* v = std::getenv("OGNS_REPROCESS")) {
     const std::string s(v);
     if (s == "on" || s == "1" || s == "true") c.reprocess.enabled = true;
@@ -106,6 +108,7 @@ Json toJson(const ServerConfig& c) {
           {"job_workers", c.job_workers},
           {"upload_dir", c.upload_dir},
           {"upload_limit_mb", c.upload_limit_bytes >> 20},
+          {"web_dir", c.web_dir},
           {"header_limit_bytes", c.http.header_limit},
           {"read_timeout_ms", c.http.read_timeout.count()},
           {"write_timeout_ms", c.http.write_timeout.count()},

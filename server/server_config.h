@@ -25,6 +25,10 @@ struct ServerConfig {
   int job_workers = 1;
   std::string upload_dir = "var/uploads";
   std::size_t upload_limit_bytes = 512ull << 20;  // 512 MiB
+  // The dashboard's files (web/): empty = look next to the binary
+  // (<bin>/web, the build tree) and then <bin>/../share/ogns/web (the
+  // install rule); "off" = do not serve the dashboard.
+  std::string web_dir;
   ReprocessConfig reprocess;
 };
 
@@ -33,7 +37,7 @@ void applyConfigJson(ServerConfig& c, const nlohmann::json& j, const std::string
 // Reads a config file (JSON with // comments). Throws Error(kIo/kParse).
 void applyConfigFile(ServerConfig& c, const std::string& path);
 // Applies OGNS_LISTEN, OGNS_PORT, OGNS_DB, OGNS_THREADS, OGNS_WORKERS,
-// OGNS_LOG_LEVEL, OGNS_UPLOAD_DIR, OGNS_REPROCESS (on/off), OGNS_REPROCESS_TIME.
+// OGNS_LOG_LEVEL, OGNS_UPLOAD_DIR, OGNS_WEB_DIR, OGNS_REPROCESS (on/off), OGNS_REPROCESS_TIME.
 void applyEnvironment(ServerConfig& c);
 // The effective configuration as JSON (for the start-up log and /v1/config).
 nlohmann::json toJson(const ServerConfig& c);

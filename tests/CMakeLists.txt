@@ -70,3 +70,10 @@ set_tests_properties(clients.openapi_validator PROPERTIES LABELS "integration" S
 add_test(NAME readme.cli_tour
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/readme/readme_cli_tour.sh" "${PROJECT_SOURCE_DIR}" $<TARGET_FILE:ogns>)
 set_tests_properties(readme.cli_tour PROPERTIES LABELS "integration" TIMEOUT 900)
+
+# The operator dashboard (web/) in headless Chromium against `ogns serve --demo`
+# (issue 17): pages, roles, approval, screenshots and page-load figures in
+# build/dashboard/. Skips (77) without node, chromium or playwright-core.
+add_test(NAME browser.dashboard_e2e
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/browser/run_dashboard_e2e.sh" $<TARGET_FILE:ogns> "${CMAKE_BINARY_DIR}/dashboard")
+set_tests_properties(browser.dashboard_e2e PROPERTIES LABELS "integration" SKIP_RETURN_CODE 77 TIMEOUT 240)
