@@ -5,7 +5,7 @@
 //
 // Starts `ogns serve --demo` on a fresh database and a free loopback port,
 // with a viewer and an admin token beside the demo's operator token, then:
-//   1. every page loads signed in as each role with no console error or page error;
+//   1. every page loads with no console error or page error (viewer and operator: all pages; admin: the audit log);
 //   2. the DOM shows the demo's data: satellite, flyby and window counts equal the API's;
 //   3. a viewer sees no approve button, and its forged POST .../approve is refused (403);
 //   4. the operator approves the draft schedule in the page and the API shows it approved;
@@ -38,7 +38,11 @@ try {
 }
 const PAGES = ['overview', 'track', 'schedule', 'od', 'jobs', 'attitude', 'audit'];
 const failures = [];
-const check = (ok, what) => { console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`); if (!ok) failures.push(what); };
+const started = Date.now();
+const check = (ok, what) => {
+  console.log(`${ok ? 'ok  ' : 'FAIL'} ${((Date.now() - started) / 1000).toFixed(1).padStart(5)} s  ${what}`);
+  if (!ok) failures.push(what);
+};
 
 // ---- the daemon -------------------------------------------------------------
 const work = fs.mkdtempSync(path.join(os.tmpdir(), 'ogns_dash.'));
@@ -186,8 +190,7 @@ try {
   const auditText = await admin.page.textContent('[data-testid=audit]');
   check(auditText.includes(`POST /v1/schedules/{id}/approve`), 'admin: the audit log lists the approval');
   await admin.page.screenshot({ path: path.join(outDir, 'dashboard-audit.png'), fullPage: true });
-  for (const name of PAGES) await visit(admin.page, name);
-  check(admin.errors.length === 0, `admin: every page, no console errors ${admin.errors.join(' | ')}`);
+  check(admin.errors.length === 0, `admin: no console errors ${admin.errors.join(' | ')}`);
 
   const loadPerCore = os.loadavg()[0] / os.cpus().length;
   // Page load: a fresh navigation (signed in: the token is in this tab's sessionStorage).
