@@ -13,7 +13,7 @@
 //   6. every control is labelled, Tab reaches the navigation, times are ISO 8601 UTC
 //      (the browser runs in TZ=America/New_York to prove the zone does not leak in);
 //   7. page load of the overview and schedule pages (navigation start -> data on screen,
-//      performance mark 'ogns-ready:<page>'), median of 5 loads each, written to
+//      performance mark 'ogns-ready:<page>'), median of 5 loads each (OGNS_DASH_PERF_RUNS), written to
 //      OUT_DIR/dashboard-perf.json; screenshots OUT_DIR/dashboard-<page>.png.
 // Exit 77 (CTest: skipped) when chromium or playwright-core is missing.
 import { spawn, execFileSync } from 'node:child_process';
@@ -66,6 +66,8 @@ const stop = () => { if (daemon && daemon.exitCode === null) daemon.kill('SIGTER
 if (!base) { console.error(fs.readFileSync(path.join(work, 'serve.out'), 'utf8')); stop(); process.exit(1); }
 tokens.operator = fs.readFileSync(path.join(work, 'demo/token'), 'utf8').trim();
 const apiGet = async (p, role = 'operator') => (await fetch(base + p, { headers: { Authorization: `Bearer ${tokens[role]}` } })).json();
+const apiPost = async (p, body, role = 'operator') => fetch(base + p, { method: 'POST', body: JSON.stringify(body),
+  headers: { Authorization: `Bearer ${tokens[role]}`, 'Content-Type': 'application/json' } });
 
 let browser;
 try {
@@ -181,6 +183,32 @@ try {
   const after = await apiGet(`/v1/schedules/${schedId}`);
   check(after.status === 'approved', `operator: approved in the page; the API says '${after.status}' (by ${after.approved_by})`);
   check((await p.locator('#uploaded').isVisible()), 'operator: the approved schedule offers "Mark uploaded"');
+  // A second plan over the same horizon with a shorter buffer: its diff against the approved one.
+  const targets = (await apiGet('/v1/targets')).items.map((t) => t.name);
+  const plan2 = await apiPost('/v1/schedules', { satellite: sched.satellite_id, targets, horizon: sched.horizon, buffer_s: 20, source: 'sgp4' });
+  const s2 = await plan2.json();
+  check(plan2.status === 201, `API: a second draft, schedule #${s2.id} (buffer 20 s)`);
+  const d2 = await apiGet(`/v1/schedules/${s2.id}/diff`);
+  await p.evaluate((id) => { location.hash = `#/schedule?id=${id}`; }, s2.id);
+  await p.waitForFunction((id) => document.querySelector('#page[data-ready="1"] [data-testid=schedule-counts]') &&
+    document.getElementById('schedule-pick')?.value === String(id), s2.id);
+  const diffText = await p.textContent('[data-testid=diff]');
+  const expectDiff = `Against schedule #${schedId}: ${d2.windows.added.length} added, ${d2.windows.removed.length} removed, ${d2.windows.moved.length} moved`;
+  check(diffText.includes(expectDiff), `schedule: the diff as the API gives it (${expectDiff})`);
+  await p.screenshot({ path: path.join(outDir, 'dashboard-schedule-diff.png'), fullPage: true });
+  // Live progress: an SPS run queued through the API shows up on the jobs page and finishes there.
+  const odWindow = (await apiGet('/v1/od-runs')).items.find((r) => r.method === 'rdekf').window;
+  const spsStart = Date.parse(odWindow.start) + 3600e3;
+  const queued = await apiPost('/v1/od-runs', { satellite: sched.satellite_id, method: 'sps',
+    window: { start: new Date(spsStart).toISOString(), end: new Date(spsStart + 1800e3).toISOString() } });
+  const jobId = (await queued.json()).job?.id;
+  check(queued.status === 202 && jobId, `API: an SPS run queued as job #${jobId}`);
+  await visit(p, 'jobs');
+  const finished = await p.waitForFunction((id) => {
+    const row = [...document.querySelectorAll('[data-testid=jobs] tbody tr')].find((tr) => tr.cells[0].textContent === String(id));
+    return row && row.querySelector('[data-status=succeeded]');
+  }, jobId, { timeout: 60000 }).then(() => true, () => false);
+  check(finished, `jobs: job #${jobId} (SPS over 30 min) appears and reaches 'succeeded' without a reload`);
   check(op.errors.length === 0, `operator: no console errors ${op.errors.join(' | ')}`);
 
   // Admin: the audit log with the approval.
@@ -193,11 +221,12 @@ try {
   check(admin.errors.length === 0, `admin: no console errors ${admin.errors.join(' | ')}`);
 
   const loadPerCore = os.loadavg()[0] / os.cpus().length;
+  const perfRuns = Number(process.env.OGNS_DASH_PERF_RUNS || 5);  // more for bench/RESULTS.md
   // Page load: a fresh navigation (signed in: the token is in this tab's sessionStorage).
   const perf = {};
   for (const name of ['overview', 'schedule']) {
     const ms = [];
-    for (let i = 0; i < 5; ++i) {
+    for (let i = 0; i < perfRuns; ++i) {
       await p.goto(`${base}/#/${name}`);
       await p.reload();
       await p.waitForSelector(`#page[data-page="${name}"][data-ready="1"]`);

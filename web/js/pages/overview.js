@@ -7,12 +7,14 @@ import { isOrbitRun, latestSchedule, scheduleFlybys } from './common.js';
 export const title = 'Overview';
 
 export async function render(root) {
-  const [sats, runs, schedules, jobs, sched] = await Promise.all([
-    api('/v1/satellites?limit=1000'), api('/v1/od-runs?limit=1000'), api('/v1/schedules?limit=1000'),
-    api('/v1/jobs?limit=1000'), latestSchedule()]);  // latestSchedule's list is the same cached answer
-  const orbitRuns = runs.items.filter(isOrbitRun).sort((a, b) => b.id - a.id);
-  // The list leaves metrics out: the run itself has them.
-  const latest = orbitRuns.length ? await api(`/v1/od-runs/${orbitRuns[0].id}`) : null;
+  // Two chains (list -> detail) run side by side with the plain lists.
+  const latestRun = async () => {
+    const runs = (await api('/v1/od-runs?limit=1000')).items.filter(isOrbitRun).sort((a, b) => b.id - a.id);
+    return runs.length ? api(`/v1/od-runs/${runs[0].id}`) : null;  // the list leaves metrics out
+  };
+  const [sats, latest, schedules, jobs, sched] = await Promise.all([
+    api('/v1/satellites?limit=1000'), latestRun(), api('/v1/schedules?limit=1000'),
+    api('/v1/jobs?limit=1000'), latestSchedule()]);
   const byStatus = {};
   for (const s of schedules.items) byStatus[s.status] = (byStatus[s.status] || 0) + 1;
   const jobsBy = {};
