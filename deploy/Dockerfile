@@ -4,10 +4,12 @@ FROM debian:12 AS build
 RUN apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       build-essential cmake pkg-config git ca-certificates \
       libeigen3-dev liberfa-dev libgeographiclib-dev zlib1g-dev libsqlite3-dev libssl-dev libexpat1-dev \
-      libboost-dev nlohmann-json3-dev libspdlog-dev libfmt-dev libcli11-dev \
+      libboost-dev nlohmann-json3-dev libspdlog-dev libfmt-dev libcli11-dev npm \
     && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .
+# The dashboard's vendored libraries, pinned by web/package-lock.json (the test-only playwright-core left out).
+RUN cd web && npm ci --omit=dev --no-audit --no-fund
 RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release -DOGNS_BUILD_TESTS=OFF -DOGNS_BUILD_BENCH=OFF \
     && cmake --build /build -j"$(nproc)" --target ogns
 
@@ -17,6 +19,7 @@ RUN apt-get update && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-ins
     && rm -rf /var/lib/apt/lists/* \
     && useradd --system --home /var/lib/ogns --create-home ogns
 COPY --from=build /build/server/ogns /usr/local/bin/ogns
+COPY --from=build /build/server/web /usr/local/share/ogns/web
 COPY deploy/ogns.example.jsonc /etc/ogns/ogns.jsonc
 USER ogns
 WORKDIR /var/lib/ogns

@@ -12,7 +12,7 @@
 //   5. the audit page (admin) lists that approval; viewers and operators see no audit link;
 //   6. every control is labelled, Tab reaches the navigation, times are ISO 8601 UTC
 //      (the browser runs in TZ=America/New_York to prove the zone does not leak in);
-//   7. page load of the overview and schedule pages (navigation start -> data on screen,
+//   7. page load of the overview and schedule pages on the untouched demo (navigation start -> data on screen,
 //      performance mark 'ogns-ready:<page>'), median of 5 loads each (OGNS_DASH_PERF_RUNS), written to
 //      OUT_DIR/dashboard-perf.json; screenshots OUT_DIR/dashboard-<page>.png.
 // Exit 77 (CTest: skipped) when chromium or playwright-core is missing.
@@ -136,6 +136,35 @@ try {
   // Operator: the demo's data in the DOM, screenshots, keyboard, labels, approval.
   const op = await openAs('operator');
   const p = op.page;
+  // Page load on the demo as `make run` leaves it (before this test adds plans and jobs).
+  const loadPerCore = os.loadavg()[0] / os.cpus().length;
+  const perfRuns = Number(process.env.OGNS_DASH_PERF_RUNS || 5);  // more for bench/RESULTS.md
+  // Page load: a fresh navigation (signed in: the token is in this tab's sessionStorage).
+  const perf = {};
+  for (const name of ['overview', 'schedule']) {
+    const ms = [];
+    for (let i = 0; i < perfRuns; ++i) {
+      await p.goto(`${base}/#/${name}`);
+      await p.reload();
+      await p.waitForSelector(`#page[data-page="${name}"][data-ready="1"]`);
+      ms.push(await p.evaluate((n) => {
+        const mark = performance.getEntriesByName(`ogns-ready:${n}`)[0];
+        const nav = performance.getEntriesByType('navigation')[0];
+        return { ready: mark.startTime, dom_content_loaded: nav.domContentLoadedEventEnd, load: nav.loadEventEnd };
+      }, name));
+    }
+    const med = (k) => ms.map((m) => m[k]).sort((a, b) => a - b)[Math.floor(ms.length / 2)];
+    perf[name] = { runs: ms.length, ready_ms_median: +med('ready').toFixed(1), ready_ms_max: +Math.max(...ms.map((m) => m.ready)).toFixed(1),
+      dom_content_loaded_ms_median: +med('dom_content_loaded').toFixed(1), load_event_ms_median: +med('load').toFixed(1) };
+    // The 300 ms target (issue 17) holds on a machine with a core to spare; when other work keeps
+    // every core busy the figure is recorded, not judged (it measures the neighbours then).
+    const text = `page load ${name}: ${perf[name].ready_ms_median} ms median to data on screen (target <= 300 ms)`;
+    if (loadPerCore <= 1.0) check(perf[name].ready_ms_median <= 300, text);
+    else console.log(`note ${text}: not judged, load average ${loadPerCore.toFixed(1)} per core`);
+  }
+  fs.writeFileSync(path.join(outDir, 'dashboard-perf.json'),
+    JSON.stringify({ chromium: browser.version(), load_average_per_core: +loadPerCore.toFixed(2), ...perf }, null, 2) + '\n');
+  console.log(JSON.stringify(perf));
   for (const name of PAGES) {
     await visit(p, name);
     const bad = await labelProblems(p);
@@ -220,34 +249,6 @@ try {
   await admin.page.screenshot({ path: path.join(outDir, 'dashboard-audit.png'), fullPage: true });
   check(admin.errors.length === 0, `admin: no console errors ${admin.errors.join(' | ')}`);
 
-  const loadPerCore = os.loadavg()[0] / os.cpus().length;
-  const perfRuns = Number(process.env.OGNS_DASH_PERF_RUNS || 5);  // more for bench/RESULTS.md
-  // Page load: a fresh navigation (signed in: the token is in this tab's sessionStorage).
-  const perf = {};
-  for (const name of ['overview', 'schedule']) {
-    const ms = [];
-    for (let i = 0; i < perfRuns; ++i) {
-      await p.goto(`${base}/#/${name}`);
-      await p.reload();
-      await p.waitForSelector(`#page[data-page="${name}"][data-ready="1"]`);
-      ms.push(await p.evaluate((n) => {
-        const mark = performance.getEntriesByName(`ogns-ready:${n}`)[0];
-        const nav = performance.getEntriesByType('navigation')[0];
-        return { ready: mark.startTime, dom_content_loaded: nav.domContentLoadedEventEnd, load: nav.loadEventEnd };
-      }, name));
-    }
-    const med = (k) => ms.map((m) => m[k]).sort((a, b) => a - b)[Math.floor(ms.length / 2)];
-    perf[name] = { runs: ms.length, ready_ms_median: +med('ready').toFixed(1), ready_ms_max: +Math.max(...ms.map((m) => m.ready)).toFixed(1),
-      dom_content_loaded_ms_median: +med('dom_content_loaded').toFixed(1), load_event_ms_median: +med('load').toFixed(1) };
-    // The 300 ms target (issue 17) holds on a machine with a core to spare; when other work keeps
-    // every core busy the figure is recorded, not judged (it measures the neighbours then).
-    const text = `page load ${name}: ${perf[name].ready_ms_median} ms median to data on screen (target <= 300 ms)`;
-    if (loadPerCore <= 1.0) check(perf[name].ready_ms_median <= 300, text);
-    else console.log(`note ${text}: not judged, load average ${loadPerCore.toFixed(1)} per core`);
-  }
-  fs.writeFileSync(path.join(outDir, 'dashboard-perf.json'),
-    JSON.stringify({ chromium: browser.version(), load_average_per_core: +loadPerCore.toFixed(2), ...perf }, null, 2) + '\n');
-  console.log(JSON.stringify(perf));
   for (const c of contexts) await c.close();
 } catch (e) {
   failures.push(String(e && e.stack ? e.stack : e));

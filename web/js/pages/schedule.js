@@ -124,11 +124,11 @@ export async function render(root, ctx) {
     zoom, ganttHolder,
     h('h3', {}, 'Diff'), diffView(d),
     h('h3', {}, 'Windows and their flybys'),
-    table(null, [
+    h('div', { class: 'scroll' }, table(null, [
       { label: '#', value: (w) => w.i + 1, num: true },
       { label: 'GPS on (UTC)', value: (w) => iso(w.gps_on) }, { label: 'Fine window (UTC)', value: (w) => `${iso(w.fine_start)} – ${iso(w.fine_end)}` },
       { label: 'GPS off (UTC)', value: (w) => iso(w.gps_off) }, { label: 'On', value: (w) => dur(w.on_s), num: true },
       { label: 'Flybys (rise – set, max el., margin)', value: (w) => h('ul', {}, w.reasons.map((r) =>
         h('li', { 'data-flyby': r.flyby_id }, `${r.target} ${iso(r.rise)} – ${iso(r.set)}, ${num(r.max_elevation_deg, 1)}°, margin ${num(r.margin_s, 1)} s`))) },
-    ], s.windows.map((w, i) => ({ ...w, i })), { 'data-testid': 'windows-table' }));
+    ], s.windows.map((w, i) => ({ ...w, i })), { 'data-testid': 'windows-table' })));
 }
