@@ -60,7 +60,8 @@ void addDashboardRoutes(Router& r, ServiceContext& ctx) {
     const std::int64_t id = pathId(pp.at("id"), "id");
     const std::optional<Instant> t0 = queryTime(req, "start");
     const std::optional<Instant> t1 = queryTime(req, "end");
-    if (!t0 || !t1) throw Error(ErrorCode::kInvalidArgument, "start and end are required", {.field = !t0 ? "start" : "end"});
+    if (!t0 || !t1)
+      throw Error(ErrorCode::kInvalidArgument, "start and end are required", {.field = !t0 ? "start" : "end"});
     if (!(*t0 < *t1) || (*t1 - *t0).toDays() > 3.0) {
       throw Error(ErrorCode::kInvalidArgument, "end must be after start and at most 3 days later",
                   {.field = "end", .got = t1->toIso8601(0)});
@@ -75,7 +76,8 @@ void addDashboardRoutes(Router& r, ServiceContext& ctx) {
       auto sat = storage::SatelliteStore(db).get(id);
       if (!sat) throw Error(ErrorCode::kNotFound, "no satellite with this id", {.field = "id", .got = pp.at("id")});
       if (!sat->norad_id) {
-        throw Error(ErrorCode::kUnprocessable, "the satellite has no NORAD id for SGP4: set it (PATCH /v1/satellites/{id})",
+        throw Error(ErrorCode::kUnprocessable,
+                    "the satellite has no NORAD id for SGP4: set it (PATCH /v1/satellites/{id})",
                     {.field = "norad_id"});
       }
       auto el = storage::ElementSetStore(db).latestBefore(*sat->norad_id, *t0);
@@ -130,8 +132,8 @@ void addDashboardRoutes(Router& r, ServiceContext& ctx) {
       const Instant w0 = Instant::fromGpsSeconds(*run->window_start_gps);
       const Instant w1 = Instant::fromGpsSeconds(*run->window_end_gps);
       const std::vector<storage::OdState> st = runs.states(id, w0, w1);
-      const storage::TruthStore::Window truth =
-          storage::TruthStore(db).loadWindow(*run->satellite_id, w0 - Duration::minutes(10), w1 + Duration::minutes(10));
+      const storage::TruthStore::Window truth = storage::TruthStore(db).loadWindow(
+          *run->satellite_id, w0 - Duration::minutes(10), w1 + Duration::minutes(10));
       if (truth.states.size() < 10 || st.empty()) {
         out["note"] = "no truth orbit of this satellite covers the run (ingest an SP3 / GNV1B truth file)";
         return jsonResponse(out);
@@ -152,8 +154,8 @@ void addDashboardRoutes(Router& r, ServiceContext& ctx) {
       }
       const eval::EvalReport rep = eval::evaluateTrajectory(truth.states, sol);
       const std::size_t evaluated = rep.position.count;
-      const std::size_t k =
-          std::max<std::size_t>(1, (evaluated + static_cast<std::size_t>(max_points) - 1) / static_cast<std::size_t>(max_points));
+      const std::size_t k = std::max<std::size_t>(
+          1, (evaluated + static_cast<std::size_t>(max_points) - 1) / static_cast<std::size_t>(max_points));
       Json items = Json::array();
       std::size_t n = 0;
       for (std::size_t i = 0; i < st.size(); ++i) {

@@ -51,11 +51,16 @@ std::string relativeKey(const std::string& path) {
 
 std::string StaticFiles::contentType(const std::string& name) {
   static const std::pair<const char*, const char*> kTypes[] = {
-      {".html", "text/html; charset=utf-8"},   {".js", "text/javascript; charset=utf-8"},
-      {".mjs", "text/javascript; charset=utf-8"}, {".css", "text/css; charset=utf-8"},
-      {".json", "application/json"},           {".svg", "image/svg+xml"},
-      {".png", "image/png"},                   {".ico", "image/x-icon"},
-      {".txt", "text/plain; charset=utf-8"},   {".map", "application/json"},
+      {".html", "text/html; charset=utf-8"},
+      {".js", "text/javascript; charset=utf-8"},
+      {".mjs", "text/javascript; charset=utf-8"},
+      {".css", "text/css; charset=utf-8"},
+      {".json", "application/json"},
+      {".svg", "image/svg+xml"},
+      {".png", "image/png"},
+      {".ico", "image/x-icon"},
+      {".txt", "text/plain; charset=utf-8"},
+      {".map", "application/json"},
   };
   for (const auto& [ext, type] : kTypes) {
     if (endsWith(name, ext)) return type;
@@ -105,7 +110,8 @@ StaticFiles StaticFiles::load(const fs::path& dir) {
     f.etag = tag;
     out.files_.emplace(key, std::move(f));
   }
-  if (ec) throw Error(ErrorCode::kIo, "cannot list the dashboard's asset directory: " + ec.message(), {.file = dir.string()});
+  if (ec)
+    throw Error(ErrorCode::kIo, "cannot list the dashboard's asset directory: " + ec.message(), {.file = dir.string()});
   return out;
 }
 

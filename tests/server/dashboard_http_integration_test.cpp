@@ -10,10 +10,9 @@
 #include <boost/asio.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
-#include <nlohmann/json.hpp>
-
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "server/http_server.h"
@@ -98,7 +97,7 @@ TEST_F(DashboardHttpIntegration, ServesTheFilesBesideTheApi) {
   }
   res = fetch(port_, http::verb::get, "/v1/nope");
   EXPECT_EQ(res.result_int(), 404);
-  EXPECT_NE(res.body().find("no such route"), std::string::npos);  // the router's 404, not the dashboard's
+  EXPECT_NE(res.body().find("no such route"), std::string::npos);          // the router's 404, not the dashboard's
   EXPECT_EQ(fetch(port_, http::verb::get, "/metrics").result_int(), 401);  // the API's route, which wants a token
   EXPECT_EQ(fetch(port_, http::verb::get, "/v1/health").result_int(), 200);
   res = fetch(port_, http::verb::post, "/");

@@ -15,11 +15,11 @@
 //                                  the count.
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <numbers>
 
 #include "api/service.h"
@@ -53,7 +53,8 @@ class DashboardRoutesIntegration : public ::testing::Test {
     delete viewer_;
     delete admin_;
   }
-  static api::Response call(const std::string& path, const std::string& token, std::map<std::string, std::string> q = {}) {
+  static api::Response call(const std::string& path, const std::string& token,
+                            std::map<std::string, std::string> q = {}) {
     api::Request r;
     r.method = "GET";
     r.path = path;
@@ -82,7 +83,8 @@ TEST_F(DashboardRoutesIntegration, WhoAmITellsEachRole) {
 
 TEST_F(DashboardRoutesIntegration, TrackPassesOverTheFlybysTargets) {
   const std::string sat = "/v1/satellites/" + std::to_string(demo_->satellite_id) + "/track";
-  const api::Response r = call(sat, *viewer_, {{"start", demo_->plan_start}, {"end", demo_->plan_stop}, {"step_s", "10"}});
+  const api::Response r =
+      call(sat, *viewer_, {{"start", demo_->plan_start}, {"end", demo_->plan_stop}, {"step_s", "10"}});
   ASSERT_EQ(r.status, 200) << r.body;
   const Json tr = js(r);
   EXPECT_EQ(tr.at("source"), "sgp4");
@@ -124,8 +126,11 @@ TEST_F(DashboardRoutesIntegration, TrackPassesOverTheFlybysTargets) {
   EXPECT_GE(checked, demo_->flybys - 2);
   EXPECT_EQ(call(sat, *viewer_, {{"start", demo_->plan_start}}).status, 400);
   EXPECT_EQ(call(sat, *viewer_, {{"start", demo_->plan_stop}, {"end", demo_->plan_start}}).status, 400);
-  EXPECT_EQ(call(sat, *viewer_, {{"start", demo_->plan_start}, {"end", demo_->plan_stop}, {"step_s", "0"}}).status, 400);
-  EXPECT_EQ(call("/v1/satellites/999/track", *viewer_, {{"start", demo_->plan_start}, {"end", demo_->plan_stop}}).status, 404);
+  EXPECT_EQ(call(sat, *viewer_, {{"start", demo_->plan_start}, {"end", demo_->plan_stop}, {"step_s", "0"}}).status,
+            400);
+  EXPECT_EQ(
+      call("/v1/satellites/999/track", *viewer_, {{"start", demo_->plan_start}, {"end", demo_->plan_stop}}).status,
+      404);
   // Before the only element set's epoch: nothing to propagate from.
   EXPECT_EQ(call(sat, *viewer_, {{"start", demo_->start}, {"end", demo_->od_start}}).status, 422);
 }
