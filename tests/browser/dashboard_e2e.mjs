@@ -101,7 +101,8 @@ try {
     const errors = [];
     page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
     page.on('pageerror', (e) => errors.push(String(e)));
-    page.on('requestfailed', (r) => errors.push(`request failed: ${r.url()}`));
+    // ERR_ABORTED: the test's own reload cancelled a request in flight, not a failure of the page.
+    page.on('requestfailed', (r) => { if (r.failure()?.errorText !== 'net::ERR_ABORTED') errors.push(`request failed: ${r.url()} ${r.failure()?.errorText}`); });
     // Nothing may leave this daemon.
     page.on('request', (r) => { if (!r.url().startsWith(base) && !r.url().startsWith('data:')) errors.push(`outside request: ${r.url()}`); });
     await page.goto(`${base}/`);
@@ -145,6 +146,7 @@ try {
     const ms = [];
     for (let i = 0; i < perfRuns; ++i) {
       await p.goto(`${base}/#/${name}`);
+      await p.waitForSelector(`#page[data-page="${name}"][data-ready="1"]`);
       await p.reload();
       await p.waitForSelector(`#page[data-page="${name}"][data-ready="1"]`);
       ms.push(await p.evaluate((n) => {
