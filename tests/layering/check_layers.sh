@@ -8,9 +8,10 @@
 #   api/      no sockets or threads (Asio/Beast), no logging.
 # and, inside core/, that every include runs down the order of its directories
 # (../shared/docs/architecture.md, issue 19 item 9):
-#   math, time -> frames -> gnss | sgp4 -> orbit -> flyby | eval -> attitude -> adcs -> sim | ogns
+#   math, time -> frames -> gnss | sgp4 -> orbit -> flyby | eval -> attitude -> adcs -> imaging -> sim | ogns
 #   (attitude takes its orbit through flyby's ephemeris interface; adcs: ADCS
-#   dynamics and control, on top of attitude; issue 15)
+#   dynamics and control, on top of attitude; issue 15; imaging: target-pointing
+#   profiles, slews and imaging plans, on top of flyby and attitude; issue 16)
 #   (eval: metrics vs truth, on top of orbit)
 # Directories on one level (gnss and sgp4; flyby and eval; sim and ogns)
 # must not include each other. A new core/ directory must be added to the table.
@@ -53,8 +54,9 @@ declare -A allowed=(
   [flyby]="math time frames gnss sgp4 orbit"
   [eval]="math time frames gnss sgp4 orbit"
   [adcs]="math time frames gnss sgp4 orbit flyby attitude"
-  [sim]="math time frames gnss sgp4 orbit attitude flyby adcs"
-  [ogns]="math time frames gnss sgp4 orbit attitude flyby adcs"
+  [imaging]="math time frames gnss sgp4 orbit flyby attitude adcs"
+  [sim]="math time frames gnss sgp4 orbit attitude flyby adcs imaging"
+  [ogns]="math time frames gnss sgp4 orbit attitude flyby adcs imaging"
 )
 if [ -d core ]; then
   for d in core/*/; do
