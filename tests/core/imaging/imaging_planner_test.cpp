@@ -18,6 +18,7 @@
 #include "core/flyby/sgp4_ephemeris.h"
 #include "core/frames/geodetic.h"
 #include "tests/core/flyby/grace_truth.h"
+#include "tests/core/imaging/plan_checks.h"
 
 namespace ogns::imaging {
 namespace {
@@ -61,67 +62,6 @@ struct Fixture {
   std::vector<Pass> passes = findPassesExact(eph, targets, t0, t1);
 };
 
-void checkPlan(const PointingGeometry& geo, const ImagingPlan& plan, std::span<const Pass> passes,
-               std::span<const Target> targets) {
-  const ImagingConfig& c = plan.config;
-  // contiguous timeline
-  ASSERT_FALSE(plan.timeline.empty());
-  EXPECT_NEAR((plan.timeline.front().start - plan.start).toSeconds(), 0.0, 1e-9);
-  EXPECT_NEAR((plan.timeline.back().end - plan.stop).toSeconds(), 0.0, 1e-9);
-  for (std::size_t k = 1; k < plan.timeline.size(); ++k) {
-    EXPECT_NEAR((plan.timeline[k].start - plan.timeline[k - 1].end).toSeconds(), 0.0, 1e-6) << k;
-  }
-  for (const AttitudeSegment& s : plan.timeline) {
-    if (s.kind != SegmentKind::kSlew) continue;
-    const SlewLimits l = slewLimitsAboutAxis(c.agility, s.slew.axis());
-    EXPECT_LE(s.slew.profile().peak_rate_radps, l.max_rate_radps * (1 + 1e-12));
-    EXPECT_LE(s.slew.profile().accel_radps2, l.max_accel_radps2 * (1 + 1e-12));
-    EXPECT_NEAR((s.end - s.start).toSeconds(), s.slew.duration(), 1e-6);
-  }
-  std::optional<Instant> prev_end;
-  for (const FlybyImaging& f : plan.flybys) {
-    const Pass& p = passes[f.pass];
-    if (f.status != ImagingStatus::kImageable) {
-      EXPECT_FALSE(f.reason.empty());
-      continue;
-    }
-    ASSERT_TRUE(f.slew.has_value());
-    const SlewRecord& s = *f.slew;
-    const SlewLimits l = slewLimitsAboutAxis(c.agility, s.slew.axis());
-    EXPECT_LE(s.peakRate(), l.max_rate_radps * (1 + 1e-12));
-    EXPECT_LE(s.peakAccel(), l.max_accel_radps2 * (1 + 1e-12));
-    EXPECT_LE((s.end - f.image_start).toSeconds() + c.settle_s, 1e-6);
-    if (prev_end) {
-      EXPECT_GE((s.start - *prev_end).toSeconds(), -1e-6);
-    }
-    EXPECT_GE((f.image_start - p.rise).toSeconds(), -1e-6);
-    EXPECT_LE((f.image_end - p.set).toSeconds(), 1e-6);
-    EXPECT_GE(f.imageSeconds(), c.min_image_s - 1e-6);
-    const Eigen::Vector3d site = geodeticToItrf(targets[f.target].site);
-    // off-nadir window edges on the limit (where not the pass edge)
-    if (f.window_start > p.rise) {
-      EXPECT_NEAR(geo.offNadir(f.window_start, site), c.max_off_nadir_rad, 1e-5);
-    }
-    EXPECT_LE(geo.offNadir(f.image_start, site), c.max_off_nadir_rad + 1e-5);
-    EXPECT_LE(geo.offNadir(f.image_end, site), c.max_off_nadir_rad + 1e-5);
-    // slew ends on the image start attitude
-    EXPECT_LT(attitude::errorAngle(s.slew.attitudeAt(s.slew.duration()), geo.targetAttitude(f.image_start, site)), 1e-9);
-    // profile level: boresight on the target through the image window
-    double worst = 0.0;
-    const double T = f.imageSeconds();
-    for (int k = 0; k <= 20; ++k) {
-      const Instant t = f.image_start + Duration::seconds(k < 20 ? T * k / 20.0 : T - 1e-3);  // the next segment starts at the end
-      const AttitudeSample a = attitudeAt(geo, plan, targets, t);
-      EXPECT_EQ(a.kind, SegmentKind::kTrack);
-      const SatelliteGeometry g = geo.at(t);
-      const Eigen::Vector3d boresight_N = a.q_BN.conjugate() * c.pointing.boresight_B.normalized();
-      worst = std::max(worst, std::acos(std::min(1.0, boresight_N.dot(geo.lineOfSight(g, site)))));
-    }
-    EXPECT_LT(worst, 1e-7) << targets[f.target].name;  // acos near 1 resolves ~1e-8 rad
-    prev_end = f.image_end;
-  }
-}
-
 TEST(ImagingPlanner, GraceFoDayOverCities23) {
   Fixture fx;
   ASSERT_GT(fx.passes.size(), 10u);
@@ -130,7 +70,7 @@ TEST(ImagingPlanner, GraceFoDayOverCities23) {
   const ImagingPlan plan = planImaging(geo, fx.passes, fx.targets, fx.t0, fx.t1, c);
   EXPECT_EQ(plan.flybys.size(), fx.passes.size());
   EXPECT_GT(plan.imageable, 5u);
-  checkPlan(geo, plan, fx.passes, fx.targets);
+  test::checkImagingPlan(geo, plan, fx.passes, fx.targets);
   std::size_t off_nadir = 0;
   for (const auto& f : plan.flybys) off_nadir += f.status == ImagingStatus::kOffNadirTooLarge;
   std::printf("GRACE-FO day, cities23 at 30 deg: %zu flybys, %zu imageable, %zu off-nadir > 45 deg, %.0f s imaged\n",
@@ -146,7 +86,7 @@ TEST(ImagingPlanner, SecondaryTowardTheSunAndSampledProfile) {
   const PointingGeometry geo(fx.eph, EarthOrientation{}, c.pointing);
   const Instant t1 = fx.t0 + Duration::hours(6);
   const ImagingPlan plan = planImaging(geo, fx.passes, fx.targets, fx.t0, t1, c);
-  checkPlan(geo, plan, fx.passes, fx.targets);
+  test::checkImagingPlan(geo, plan, fx.passes, fx.targets);
   const auto samples = sampleAttitude(geo, plan, fx.targets, 10.0);
   ASSERT_GT(samples.size(), 2160u);
   for (std::size_t k = 1; k < samples.size(); ++k) {
@@ -185,7 +125,7 @@ TEST(ImagingPlanner, NearbyTargetsOverlapAndASlowPlatformCannotSlew) {
   c.image_duration_s = 0.0;  // whole windows
   const PointingGeometry geo(fx.eph, EarthOrientation{}, c.pointing);
   const ImagingPlan plan = planImaging(geo, passes, two, fx.t0, fx.t1, c);
-  checkPlan(geo, plan, passes, two);
+  test::checkImagingPlan(geo, plan, passes, two);
   std::size_t overlaps = 0;
   for (const auto& f : plan.flybys) {
     if (f.status == ImagingStatus::kOverlapsTarget) {
@@ -201,7 +141,7 @@ TEST(ImagingPlanner, NearbyTargetsOverlapAndASlowPlatformCannotSlew) {
   slow.agility.wheel_torque_nm /= 1000.0;
   slow.agility.wheel_momentum_nms /= 100.0;
   const ImagingPlan p2 = planImaging(geo, fx.passes, fx.targets, fx.t0, fx.t1, slow);
-  checkPlan(geo, p2, fx.passes, fx.targets);
+  test::checkImagingPlan(geo, p2, fx.passes, fx.targets);
   std::size_t too_long = 0;
   for (const auto& f : p2.flybys) {
     if (f.status == ImagingStatus::kSlewTooLong) {
