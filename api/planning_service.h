@@ -20,16 +20,21 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "core/flyby/ephemeris.h"
 #include "core/flyby/pass.h"
+#include "core/imaging/imaging_planner.h"
 #include "core/flyby/target.h"
 #include "core/ogns/duty_cycle_schedule.h"
 #include "api/earth_orientation_source.h"
 #include "storage/database.h"
 #include "storage/element_set_store.h"
+#include "storage/ground_station_store.h"
 #include "storage/schedule_store.h"
 #include "storage/target_store.h"
 
@@ -42,6 +47,9 @@ struct FlybyRequest {
   std::string source = "sgp4";  // od | sgp4 | thesis
   std::optional<std::int64_t> run_id;
   std::optional<double> mask_deg;  // overrides the targets' own masks
+  // The ephemeris also covers [ephemeris_start, start) (the uplink contact
+  // search before the horizon; an OD orbit only as far as the run goes).
+  std::optional<Instant> ephemeris_start;
 };
 
 struct FlybyPrediction {
@@ -58,11 +66,23 @@ struct FlybyPrediction {
   // newest ingested IERS series at the window's start); none for an OD orbit
   // (stored in ITRF).
   std::optional<EopUse> eop;
+  // The ephemeris the passes came from (kept for imaging and contacts).
+  std::shared_ptr<const ItrfEphemeris> ephemeris;
 };
 
 // Throws Error(kUnprocessable) when no orbit of the source covers the window
 // (saying what to upload or run), kNotFound for an unknown run.
 FlybyPrediction predictFlybys(storage::Database& db, const FlybyRequest& r);
+
+// The `imaging` block of POST /v1/schedules (issue 16), SI units.
+struct ImagingRequest {
+  imaging::ImagingConfig config;
+  std::vector<storage::GroundStationRecord> stations;  // uplink stations (at least one)
+  double uplink_margin_s = 600.0;    // the contact must end this long before the first command
+  double min_contact_s = 60.0;       // shortest contact that can carry an upload
+  double uplink_lookback_s = 86400.0;  // contacts searched from horizon start minus this
+  double aem_step_s = 30.0;          // AEM sample step (plus every segment boundary)
+};
 
 struct ScheduleRequest {
   FlybyRequest flybys;  // its window is the horizon
@@ -70,10 +90,12 @@ struct ScheduleRequest {
   std::optional<double> ttff_s;  // default: the satellite's
   double min_off_gap_s = 600.0;
   std::string created_by = "api";
+  std::optional<ImagingRequest> imaging;
 };
 
 // Validates a POST /v1/schedules body {satellite, targets, horizon {start,
-// end}, buffer_s, ttff_s, mask_deg, source, run, min_off_gap_s}.
+// end}, buffer_s, ttff_s, mask_deg, source, run, min_off_gap_s, imaging}.
+// Imaging errors name the member as "imaging.<field>".
 ScheduleRequest parseScheduleRequest(storage::Database& db, const nlohmann::json& body, const std::string& created_by);
 // Also used by GET /v1/flybys for its query parameters.
 FlybyRequest flybyRequestFromQuery(storage::Database& db, const std::map<std::string, std::string>& query);
@@ -82,6 +104,19 @@ FlybyRequest flybyRequestFromQuery(storage::Database& db, const std::map<std::st
 // run, builds the schedule (core/ogns/duty_cycle_schedule.h) and stores it
 // as a draft linked to those flybys — one transaction.
 storage::ScheduleRecord createSchedule(storage::Database& db, const ScheduleRequest& r);
+
+// Parses an `imaging` block (errors name "imaging.<field>").
+ImagingRequest parseImagingRequest(storage::Database& db, const nlohmann::json& block);
+
+nlohmann::json toJson(const storage::GroundStationRecord& s);
+// GET /v1/ground-stations/{id}/contacts: query satellite, start, end, source, run.
+nlohmann::json stationContactsJson(storage::Database& db, const storage::GroundStationRecord& s,
+                                   const std::map<std::string, std::string>& query);
+// Approval check of a schedule with imaging: Error(kUnprocessable) naming
+// the contact that would be needed when no contact uploads it in time.
+void requireUplinkInTime(storage::Database& db, std::int64_t schedule_id);
+// The schedule's attitude profile as CCSDS AEM text (none without imaging: kNotFound).
+std::string scheduleAem(storage::Database& db, std::int64_t schedule_id);
 
 nlohmann::json passJson(const Pass& p, const std::string& target_name, std::int64_t target_id);
 nlohmann::json toJson(const storage::ScheduleRecord& s);

@@ -9,7 +9,11 @@
 //   GET  /v1/schedules/{id}            windows, reasons and the provenance chain (runs and files)
 //   GET  /v1/schedules/{id}/diff       against the satellite's last approved schedule
 //   POST /v1/schedules/{id}/approve | /uploaded | /supersede
-//   GET  /v1/schedules/{id}/commands   ?format=json|csv
+//   GET  /v1/schedules/{id}/commands   ?format=json|csv (receiver + attitude commands: the uplink package)
+//   GET  /v1/schedules/{id}/attitude   the imaging plan's attitude profile, CCSDS AEM 1.0
+// An `imaging` block (issue 16) adds the imaging plan, the stations'
+// contacts and the upload deadline; approval refuses (422) a schedule that
+// no contact can upload before its first command.
 
 #include <cstdio>
 
@@ -18,6 +22,7 @@
 #include "api/resolve_service.h"
 #include "api/service.h"
 #include "core/error.h"
+#include "storage/ground_station_store.h"
 #include "storage/schedule_store.h"
 
 namespace ogns::api {
@@ -40,7 +45,29 @@ const Json kScheduleSchema = {
       {"min_off_gap_s", {{"type", "number"}, {"minimum", 0}, {"maximum", 86400}}},
       {"mask_deg", {{"type", "number"}, {"minimum", 0}, {"maximum", 90}}},
       {"source", {{"type", "string"}, {"enum", Json::array({"od", "sgp4", "thesis"})}}},
-      {"run", {{"type", "integer"}, {"minimum", 1}}}}}};
+      {"run", {{"type", "integer"}, {"minimum", 1}}},
+      {"imaging",
+       {{"type", "object"},
+        {"description", "imaging plan (issue 16): target-pointing attitudes, slews, contacts and the upload deadline"},
+        {"required", Json::array({"stations", "inertia_kgm2", "wheel_momentum_nms", "wheel_torque_nm"})},
+        {"properties",
+         {{"stations", {{"type", "array"}, {"description", "ground station names or ids (uplink)"}}},
+          {"inertia_kgm2", {{"type", "array"}, {"description", "[Ixx, Iyy, Izz] or a 3x3 array [kg m^2], positive definite"}}},
+          {"wheel_momentum_nms", {{"type", "number"}, {"minimum", 0}}},
+          {"wheel_torque_nm", {{"type", "number"}, {"minimum", 0}}},
+          {"max_rate_deg_s", {{"type", "number"}, {"minimum", 0}}},
+          {"max_accel_deg_s2", {{"type", "number"}, {"minimum", 0}}},
+          {"boresight", {{"type", "array"}, {"description", "body axis, default [0, 0, 1]"}}},
+          {"secondary_axis", {{"type", "array"}, {"description", "body axis, default [1, 0, 0]"}}},
+          {"secondary", {{"type", "string"}, {"enum", Json::array({"velocity", "sun"})}}},
+          {"max_off_nadir_deg", {{"type", "number"}, {"minimum", 0.1}, {"maximum", 89.9}}},
+          {"image_duration_s", {{"type", "number"}, {"minimum", 0}}},
+          {"min_image_s", {{"type", "number"}, {"minimum", 0}}},
+          {"settle_s", {{"type", "number"}, {"minimum", 0}}},
+          {"uplink_margin_s", {{"type", "number"}, {"minimum", 0}}},
+          {"min_contact_s", {{"type", "number"}, {"minimum", 0}}},
+          {"uplink_lookback_h", {{"type", "number"}, {"minimum", 0}, {"maximum", 72}}},
+          {"aem_step_s", {{"type", "number"}, {"minimum", 1}}}}}}}}}};
 
 std::string who(const Request& req) { return req.principal ? req.principal->name : "api"; }
 
@@ -101,14 +128,15 @@ void addScheduleRoutes(Router& r, ServiceContext& ctx) {
     const char* path;
     const char* summary;
     storage::ScheduleRecord (*apply)(storage::ScheduleStore&, std::int64_t, const std::string&);
+    bool needs_uplink;  // approval: an imaging schedule must be uploadable in time
   };
   static const Step kSteps[] = {
       {"/v1/schedules/{id}/approve", "Approve a draft schedule (operator): draft -> approved",
-       [](storage::ScheduleStore& s, std::int64_t id, const std::string& w) { return s.approve(id, w); }},
+       [](storage::ScheduleStore& s, std::int64_t id, const std::string& w) { return s.approve(id, w); }, true},
       {"/v1/schedules/{id}/uploaded", "Mark an approved schedule as uploaded (operator); overlapping uploaded ones are superseded",
-       [](storage::ScheduleStore& s, std::int64_t id, const std::string& w) { return s.markUploaded(id, w); }},
+       [](storage::ScheduleStore& s, std::int64_t id, const std::string& w) { return s.markUploaded(id, w); }, false},
       {"/v1/schedules/{id}/supersede", "Mark an uploaded schedule as superseded (operator)",
-       [](storage::ScheduleStore& s, std::int64_t id, const std::string& w) { return s.supersede(id, w); }},
+       [](storage::ScheduleStore& s, std::int64_t id, const std::string& w) { return s.supersede(id, w); }, false},
   };
   for (const Step& step : kSteps) {
     RouteInfo info{"POST", step.path, step.summary};
@@ -116,10 +144,12 @@ void addScheduleRoutes(Router& r, ServiceContext& ctx) {
     info.mutating = true;
     info.tag = "schedules";
     auto apply = step.apply;
-    r.add(info, [&ctx, apply](const Request& req, const PathParams& pp) {
+    const bool needs_uplink = step.needs_uplink;
+    r.add(info, [&ctx, apply, needs_uplink](const Request& req, const PathParams& pp) {
       const std::int64_t id = pathId(pp.at("id"), "id");
       return ctx.db->with([&](storage::Database& db) {
         storage::ScheduleStore store(db);
+        if (needs_uplink && store.get(id)) requireUplinkInTime(db, id);
         return jsonResponse(toJson(apply(store, id, who(req))));
       });
     });
@@ -140,14 +170,32 @@ void addScheduleRoutes(Router& r, ServiceContext& ctx) {
       const auto s = store.get(id);
       if (!s) throw Error(ErrorCode::kNotFound, "no schedule with this id", {.field = "id", .got = pp.at("id")});
       const std::vector<TimedCommand> cmds = store.commands(id);
+      const std::vector<storage::AttitudeCommandRecord> att = storage::ScheduleImagingStore(db).commands(id);
+      const bool imaging = storage::ScheduleImagingStore(db).get(id).has_value();
       if (format == "csv") {
         std::string out = "# ogns schedule " + std::to_string(id) + " (" + storage::scheduleStatusName(s->status) +
-                          "), satellite " + std::to_string(s->satellite_id) + "; time UTC and GPS seconds\n"
-                          "time_utc,t_gps_s,command,window\n";
-        char line[160];
-        for (const TimedCommand& c : cmds) {
-          const int n = std::snprintf(line, sizeof line, "%s,%.3f,%s,%zu\n", c.t.toIso8601(3).c_str(), c.t.gpsSeconds(),
-                                      receiverCommandName(c.command), c.window);
+                          "), satellite " + std::to_string(s->satellite_id) + "; time UTC and GPS seconds" +
+                          (imaging ? "; attitude q_BN scalar first (GCRS -> body), SLEW: the end attitude" : "") + "\n" +
+                          (imaging ? "time_utc,t_gps_s,command,window,target_id,duration_s,q_w,q_x,q_y,q_z\n"
+                                   : "time_utc,t_gps_s,command,window\n");
+        // Both command streams, time-ordered (receiver first at equal times).
+        std::size_t i = 0, k = 0;
+        char line[256];
+        while (i < cmds.size() || k < att.size()) {
+          int n = 0;
+          if (k >= att.size() || (i < cmds.size() && cmds[i].t.gpsSeconds() <= att[k].t_gps)) {
+            const TimedCommand& c = cmds[i++];
+            n = imaging ? std::snprintf(line, sizeof line, "%s,%.3f,%s,%zu,,,,,,\n", c.t.toIso8601(3).c_str(), c.t.gpsSeconds(),
+                                        receiverCommandName(c.command), c.window)
+                        : std::snprintf(line, sizeof line, "%s,%.3f,%s,%zu\n", c.t.toIso8601(3).c_str(), c.t.gpsSeconds(),
+                                        receiverCommandName(c.command), c.window);
+          } else {
+            const storage::AttitudeCommandRecord& a = att[k++];
+            const std::string tid = a.target_id ? std::to_string(*a.target_id) : std::string();
+            n = std::snprintf(line, sizeof line, "%s,%.3f,%s,,%s,%.3f,%.9f,%.9f,%.9f,%.9f\n",
+                              Instant::fromGpsSeconds(a.t_gps).toIso8601(3).c_str(), a.t_gps, a.command.c_str(), tid.c_str(),
+                              a.duration_s, a.q_w, a.q_x, a.q_y, a.q_z);
+          }
           out.append(line, static_cast<std::size_t>(n));
         }
         Response resp;
@@ -160,8 +208,33 @@ void addScheduleRoutes(Router& r, ServiceContext& ctx) {
         items.push_back({{"t", c.t.toIso8601(3)}, {"t_gps_s", c.t.gpsSeconds()},
                          {"command", receiverCommandName(c.command)}, {"window", c.window}});
       }
-      return jsonResponse(Json{{"schedule_id", id}, {"status", storage::scheduleStatusName(s->status)},
-                               {"count", items.size()}, {"items", items}});
+      Json body{{"schedule_id", id}, {"status", storage::scheduleStatusName(s->status)}, {"count", items.size()}, {"items", items}};
+      if (imaging) {
+        Json a = Json::array();
+        for (const auto& c : att) {
+          a.push_back({{"t", Instant::fromGpsSeconds(c.t_gps).toIso8601(3)}, {"t_gps_s", c.t_gps}, {"command", c.command},
+                       {"target_id", c.target_id ? Json(*c.target_id) : Json(nullptr)}, {"duration_s", c.duration_s},
+                       {"q_BN", Json::array({c.q_w, c.q_x, c.q_y, c.q_z})}});
+        }
+        body["attitude"] = {{"count", a.size()}, {"frame", "q_BN scalar first, GCRS -> body; SLEW: end attitude"}, {"items", a}};
+      }
+      return jsonResponse(body);
+    });
+  });
+
+  RouteInfo aem{"GET", "/v1/schedules/{id}/attitude", "The imaging plan's attitude profile as CCSDS AEM 1.0 (q_BN, ICRF)"};
+  aem.cacheable = true;
+  aem.tag = "schedules";
+  r.add(aem, [&ctx](const Request&, const PathParams& pp) {
+    const std::int64_t id = pathId(pp.at("id"), "id");
+    return ctx.db->with([&](storage::Database& db) {
+      if (!storage::ScheduleStore(db).get(id)) {
+        throw Error(ErrorCode::kNotFound, "no schedule with this id", {.field = "id", .got = pp.at("id")});
+      }
+      Response resp;
+      resp.content_type = "text/plain";
+      resp.body = scheduleAem(db, id);
+      return resp;
     });
   });
 }

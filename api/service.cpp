@@ -14,6 +14,7 @@ Service::Service(ServiceConfig config, storage::Database db, std::chrono::system
   addSystemRoutes(router_, *ctx_);
   addSatelliteRoutes(router_, *ctx_);
   addTargetRoutes(router_, *ctx_);
+  addGroundStationRoutes(router_, *ctx_);
   addJobRoutes(router_, *ctx_);
   addTokenRoutes(router_, *ctx_);
   addFileRoutes(router_, *ctx_);

@@ -67,6 +67,7 @@ class Service {
 void addSystemRoutes(Router& r, ServiceContext& ctx);
 void addSatelliteRoutes(Router& r, ServiceContext& ctx);
 void addTargetRoutes(Router& r, ServiceContext& ctx);
+void addGroundStationRoutes(Router& r, ServiceContext& ctx);  // issue 16
 void addJobRoutes(Router& r, ServiceContext& ctx);
 void addTokenRoutes(Router& r, ServiceContext& ctx);
 void addFileRoutes(Router& r, ServiceContext& ctx);

@@ -565,6 +565,49 @@ CREATE TABLE attitude_states (
   PRIMARY KEY (run_id, t_gps)
 ) STRICT, WITHOUT ROWID;
 )sql"},
+      // Ground stations (issue 16): where schedules are uploaded from, each
+      // with its elevation mask; and the imaging part of a schedule: the
+      // imaging configuration and plan, the stations' contact windows and
+      // the uplink deadline, as JSON text written by api/ (planning_service),
+      // plus the time-tagged attitude commands of the uplink package.
+      {10, "ground_stations_and_imaging",
+       R"sql(
+CREATE TABLE ground_stations (
+  id                 INTEGER PRIMARY KEY,
+  name               TEXT NOT NULL UNIQUE,
+  lat_deg            REAL NOT NULL CHECK (lat_deg BETWEEN -90 AND 90),
+  lon_deg            REAL NOT NULL CHECK (lon_deg > -180 AND lon_deg <= 180),
+  height_m           REAL NOT NULL DEFAULT 0 CHECK (height_m BETWEEN -500 AND 9000),
+  min_elevation_deg  REAL NOT NULL DEFAULT 5 CHECK (min_elevation_deg BETWEEN 0 AND 90),   -- elevation mask
+  created_at         TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
+  updated_at         TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))
+) STRICT;
+
+CREATE TABLE schedule_imaging (
+  schedule_id          INTEGER PRIMARY KEY REFERENCES schedules(id) ON DELETE CASCADE,
+  config_json          TEXT NOT NULL,   -- the request's imaging block, normalised (SI units)
+  plan_json            TEXT NOT NULL,   -- per flyby: imageable or why not, slew, image window
+  contacts_json        TEXT NOT NULL,   -- contact windows of the stations over the uplink search span
+  first_command_gps    REAL,            -- first time-tagged command of the uplink package
+  uplink_deadline_gps  REAL,            -- end of the chosen contact (NULL: none in time)
+  uplink_station_id    INTEGER REFERENCES ground_stations(id),
+  uplink_ok            INTEGER NOT NULL CHECK (uplink_ok IN (0, 1)),
+  uplink_note          TEXT NOT NULL,   -- the contact chosen, or the contact that would be needed
+  aem_text             TEXT NOT NULL    -- the sampled attitude profile, CCSDS AEM 1.0 (ingest/ccsds_aem.h)
+) STRICT;
+
+-- q_BN scalar first (core/attitude/quaternion.h: GCRS -> body, w >= 0).
+CREATE TABLE schedule_attitude_commands (
+  schedule_id  INTEGER NOT NULL REFERENCES schedules(id) ON DELETE CASCADE,
+  seq          INTEGER NOT NULL,
+  t_gps        REAL NOT NULL,
+  command      TEXT NOT NULL CHECK (command IN ('REST', 'SLEW', 'HOLD', 'TRACK')),
+  target_id    INTEGER,          -- TRACK / the target slewed to
+  duration_s   REAL NOT NULL CHECK (duration_s >= 0),
+  q_w REAL NOT NULL, q_x REAL NOT NULL, q_y REAL NOT NULL, q_z REAL NOT NULL,   -- attitude at t (SLEW: the end attitude)
+  PRIMARY KEY (schedule_id, seq)
+) STRICT, WITHOUT ROWID;
+)sql"},
   };
   return kMigrations;
 }

@@ -1,0 +1,106 @@
+// Issue 16 "done when": on the GRACE-A day (shared/data/grace-a-2007-080,
+// 2007-03-21) with tests/data/targets/cities23.csv at a 30 deg mask, the
+// imaging plan over the RDEKF orbit (the whole day at 1 s, iono-free
+// pseudoranges every epoch, started from SPS + carrier-phase velocity like
+// `ogns rdekf --ic sps-tdcp`; cubic interpolation as sampled_ephemeris.h
+// advises for 1 s OD output) lists for every flyby: imageable or not and
+// why, slew time, peak rate and acceleration, achieved image duration; every
+// planned slew within its limits and every imageable flyby's boresight on
+// its target at the profile level (tests/core/imaging/plan_checks.h).
+// Platform: seed 000's test platform (Sec. 5.2.7, 5.3.2: I = 2.605e-2 kg m^2
+// about every axis, L_RW = 1.906e-3 N m s, tau = 1.157e-3 N m: 4.19 deg/s,
+// 2.54 deg/s^2), boresight +z, +x toward the velocity, off-nadir limit 45 deg,
+// 60 s images centred on the culmination, 5 s settle.
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "core/flyby/exact_predictor.h"
+#include "core/flyby/sampled_ephemeris.h"
+#include "core/imaging/imaging_planner.h"
+#include "core/orbit/initial_conditions.h"
+#include "core/orbit/rdekf_run.h"
+#include "core/orbit/rdekf_sps.h"
+#include "server/cmd_rdekf_inputs.h"
+#include "tests/core/flyby/grace_truth.h"
+#include "tests/core/imaging/plan_checks.h"
+#include "tests/support/test_data.h"
+
+namespace ogns::server {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+TEST(ImagingGraceARef, ThirtyDegreePlanOverTheRdekfOrbit) {
+  OGNS_REQUIRE_SHARED("grace-a-2007-080/graa0800.07o.gz");
+  OGNS_REQUIRE_SHARED("grace-a-2007-080/brdc0800.07n.gz");
+  const std::string dir = test::sharedData("grace-a-2007-080/");
+  const auto eph = rdekf::loadEphemeris({{dir + "brdc0800.07n.gz"}, {}, {}});
+  const rdekf::Observations obs =
+      rdekf::loadObservations(dir + "graa0800.07o.gz", *eph, orbit::PseudorangeObservable::kIonoFreeP1P2);
+  rdekf::FilterFlags f;
+  f.observable = "if-p1p2";
+  f.antenna_up = 0.45;
+  f.smoothing_window = 300.0;
+  const orbit::RdekfConfig config = rdekf::buildConfig(f);
+  const Instant start = obs.epochs.front().t;
+  const orbit::ArcFrame frame(start, EarthOrientation{});
+  orbit::SpsFixOptions so;
+  so.antenna_up_m = config.antenna_up_m;
+  const orbit::InitialCondition ic = orbit::spsInitialCondition(obs.sps_epochs, 0, obs.sps_availability, *eph, so,
+                                                                orbit::InitialConditionKind::kSpsCarrierPhase);
+  orbit::RdekfRunOptions o;
+  o.start = ic.t;
+  o.stop = obs.epochs.back().t;
+  o.carrier_smoothing = rdekf::carrierSmoothing(f);
+  const orbit::RdekfRunResult r =
+      orbit::runRdekf(config, frame, obs.epochs, orbit::MeasurementSchedule::everyEpoch(), ic, o);
+  std::vector<TimedStateItrf> states;
+  for (const auto& s : r.states) states.push_back({s.t, s.s, true});
+  OrbitInterpolationOptions io;
+  io.order = 3;
+  const SampledEphemeris product(std::move(states), "RDEKF GRACE-A 2007-03-21", io, 1.0);
+
+  const std::vector<Target> targets = test::loadCities23(30 * kDeg);
+  const Instant t0 = product.begin() + Duration::seconds(1), t1 = product.end() - Duration::seconds(1);
+  const std::vector<Pass> passes = findPassesExact(product, targets, t0, t1);
+  ASSERT_EQ(passes.size(), 31u);  // bench/RESULTS.md issue 5: 31 passes at 30 deg on this day
+
+  imaging::ImagingConfig c;
+  c.agility.inertia_kgm2 = 2.605e-2 * Eigen::Matrix3d::Identity();
+  c.agility.wheel_momentum_nms = 1.906e-3;
+  c.agility.wheel_torque_nm = 1.157e-3;
+  c.max_off_nadir_rad = 45 * kDeg;
+  c.image_duration_s = 60.0;
+  c.settle_s = 5.0;
+  const imaging::PointingGeometry geo(product, EarthOrientation{}, c.pointing);
+  const imaging::ImagingPlan plan = imaging::planImaging(geo, passes, targets, t0, t1, c);
+  ASSERT_EQ(plan.flybys.size(), passes.size());
+  double worst = 0.0;
+  test::checkImagingPlan(geo, plan, passes, targets, &worst);
+
+  std::printf("%-16s %-20s %8s %7s %9s %10s %8s  %s\n", "target", "status", "slew_s", "slew_deg", "peak_dps",
+              "peak_dps2", "image_s", "reason");
+  std::size_t by_status[5] = {};
+  for (const auto& fl : plan.flybys) {
+    ++by_status[static_cast<int>(fl.status)];
+    const bool s = fl.slew.has_value();
+    std::printf("%-16s %-20s %8.1f %7.1f %9.3f %10.3f %8.1f  %s\n", targets[fl.target].name.c_str(),
+                imaging::imagingStatusName(fl.status), s ? fl.slew->slew.duration() : 0.0,
+                s ? fl.slew->slew.angle() / kDeg : 0.0, s ? fl.slew->peakRate() / kDeg : 0.0,
+                s ? fl.slew->peakAccel() / kDeg : 0.0, fl.imageSeconds(), fl.reason.c_str());
+    if (fl.status == imaging::ImagingStatus::kImageable) {
+      EXPECT_LE(fl.slew->peakRate(), 4.19 * kDeg * 1.001);
+      EXPECT_LE(fl.slew->peakAccel(), 2.54 * kDeg * 1.001);
+    }
+  }
+  std::printf("GRACE-A 30 deg: %zu flybys, %zu imageable (%.0f s), off-nadir %zu, too short %zu, slew %zu, overlap %zu; "
+              "worst profile pointing error %.2e rad\n",
+              plan.flybys.size(), plan.imageable, plan.image_seconds, by_status[1], by_status[2], by_status[3],
+              by_status[4], worst);
+  EXPECT_GT(plan.imageable, 10u);
+}
+
+}  // namespace
+}  // namespace ogns::server
