@@ -327,10 +327,15 @@ AttitudeSample sampleSegment(const PointingGeometry& geo, const ImagingPlan& pla
     a.omega_BN_B = s.slew.rateAt((t - s.start).toSeconds());
   } else if (s.kind == SegmentKind::kRest || s.kind == SegmentKind::kTrack) {
     // q(t + h) (x) q(t - h)^-1 = exp(-omega 2h) (quaternion.h kinematics)
+    // (one-sided at the plan's ends: the ephemeris may end there)
     constexpr double h = 0.5;
-    const attitude::Quaternion qp = segmentAttitude(geo, plan, targets, s, t + Duration::seconds(h));
-    const attitude::Quaternion qm = segmentAttitude(geo, plan, targets, s, t - Duration::seconds(h));
-    a.omega_BN_B = -attitude::rotationVector(qp * qm.conjugate()) / (2.0 * h);
+    const Instant tp = std::min(t + Duration::seconds(h), plan.stop), tm = std::max(t - Duration::seconds(h), plan.start);
+    const double span = (tp - tm).toSeconds();
+    if (span > 0.0) {
+      const attitude::Quaternion qp = segmentAttitude(geo, plan, targets, s, tp);
+      const attitude::Quaternion qm = segmentAttitude(geo, plan, targets, s, tm);
+      a.omega_BN_B = -attitude::rotationVector(qp * qm.conjugate()) / span;
+    }
   }
   return a;
 }

@@ -91,8 +91,9 @@ TEST(ImagingGraceARef, ThirtyDegreePlanOverTheRdekfOrbit) {
                 s ? fl.slew->slew.angle() / kDeg : 0.0, s ? fl.slew->peakRate() / kDeg : 0.0,
                 s ? fl.slew->peakAccel() / kDeg : 0.0, fl.imageSeconds(), fl.reason.c_str());
     if (fl.status == imaging::ImagingStatus::kImageable) {
-      EXPECT_LE(fl.slew->peakRate(), 4.19 * kDeg * 1.001);
-      EXPECT_LE(fl.slew->peakAccel(), 2.54 * kDeg * 1.001);
+      // Eq. 5.17-5.18 as the seed prints them (two decimals: +0.005)
+      EXPECT_LE(fl.slew->peakRate(), (4.19 + 0.005) * kDeg);
+      EXPECT_LE(fl.slew->peakAccel(), (2.54 + 0.005) * kDeg);
     }
   }
   std::printf("GRACE-A 30 deg: %zu flybys, %zu imageable (%.0f s), off-nadir %zu, too short %zu, slew %zu, overlap %zu; "

@@ -153,6 +153,19 @@ TEST(ImagingPlanner, NearbyTargetsOverlapAndASlowPlatformCannotSlew) {
   EXPECT_GT(too_long, 0u);
 }
 
+TEST(ImagingPlanner, ProfileSamplesUpToTheEndOfTheEphemeris) {
+  const Instant t0 = Instant::fromUtc(2020, 12, 2), t1 = t0 + Duration::hours(3);
+  const Sgp4Ephemeris eph(graceFo(), t0, t1);  // the plan spans the whole ephemeris
+  const std::vector<Target> targets = test::loadCities23(30 * kDeg);
+  const auto passes = findPassesExact(eph, targets, t0, t1);
+  const PointingGeometry geo(eph, EarthOrientation{}, cubesat().pointing);
+  const ImagingPlan plan = planImaging(geo, passes, targets, t0, t1, cubesat());
+  std::vector<AttitudeSample> s;
+  ASSERT_NO_THROW(s = sampleAttitude(geo, plan, targets, 60.0));
+  EXPECT_NEAR((s.back().t - t1).toSeconds(), 0.0, 1e-9);
+  EXPECT_LT(s.back().omega_BN_B.norm(), 0.1);  // rest: about the orbit rate
+}
+
 TEST(ImagingPlanner, BadConfigurationsNameTheField) {
   Fixture fx;
   auto field = [&](ImagingConfig c) {
