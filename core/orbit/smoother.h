@@ -22,8 +22,8 @@
 // active states, plus n + n(n+1)/2 at update steps; for the 8-state RDEKF
 // at 1 s with 10 s measurements ~0.9 kB per step, ~80 MB for a day.
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <cmath>
 #include <cstddef>
 #include <numeric>
 #include <vector>
@@ -45,6 +45,8 @@ class RtsSmoother {
       std::iota(active_.begin(), active_.end(), 0);
     }
     n_ = static_cast<int>(active_.size());
+    contiguous_ = true;
+    for (int i = 0; i < n_; ++i) contiguous_ = contiguous_ && active_[i] == i;
   }
 
   int activeSize() const { return n_; }
@@ -125,16 +127,19 @@ class RtsSmoother {
   // The filtered estimate before smooth(), the smoothed one after.
   Vec state(std::size_t k) const {
     Vec x = records_[k].x_full;
-    for (int i = 0; i < n_; ++i) x[active_[i]] = values_[records_[k].x_offset + i];
+    const double* v = values_.data() + records_[k].x_offset;
+    forActive([&](auto at) {
+      for (int i = 0; i < n_; ++i) x[at(i)] = v[i];
+    });
     return x;
   }
   Mat covariance(std::size_t k) const {
     Mat p = Mat::Zero();
-    std::size_t o = records_[k].p_offset;
-    for (int i = 0; i < n_; ++i)
-      for (int j = i; j < n_; ++j) {
-        p(active_[i], active_[j]) = p(active_[j], active_[i]) = values_[o++];
-      }
+    const double* v = values_.data() + records_[k].p_offset;
+    forActive([&](auto at) {
+      for (int i = 0; i < n_; ++i)
+        for (int j = i; j < n_; ++j) p(at(i), at(j)) = p(at(j), at(i)) = *v++;
+    });
     return p;
   }
 
@@ -165,29 +170,45 @@ class RtsSmoother {
     }
   }
 
-  // B <- (P_k+1-)^-1 B from the LDLT factors P = T^T L D L^T T (the steps
-  // of Eigen's LDLT::solve for a positive definite P, written as plain loops
-  // so that small fixed sizes are unrolled instead of going through the
-  // blocked triangular solver).
-  template <class Ldlt, class MatT>
-  static void ldltSolveInPlace(const Ldlt& f, MatT& b) {
-    const auto& ld = f.matrixLDLT();
-    const int n = static_cast<int>(b.rows());
-    MatT t = f.transpositionsP() * b;
-    for (int c = 0; c < static_cast<int>(b.cols()); ++c) {
-      for (int i = 0; i < n; ++i) {
-        double s = t(i, c);
-        for (int j = 0; j < i; ++j) s -= ld(i, j) * t(j, c);
-        t(i, c) = s;
-      }
-      for (int i = 0; i < n; ++i) t(i, c) /= ld(i, i);
-      for (int i = n - 1; i >= 0; --i) {
-        double s = t(i, c);
-        for (int j = i + 1; j < n; ++j) s -= ld(j, i) * t(j, c);
-        t(i, c) = s;
+  // Cholesky factor of a symmetric positive definite A = L L^T
+  // (Golub & Van Loan 2013, Alg. 4.2.1; no pivoting needed for a positive
+  // definite A) and the reciprocals of its diagonal, as plain loops so that
+  // the small fixed sizes are unrolled. Only the lower triangle of A is
+  // read and of L written. False when a pivot is not > 0 (A not positive
+  // definite).
+  template <class MatT, class VecT>
+  static bool choleskyFactor(const MatT& a, MatT& l, VecT& inv_diag) {
+    const int n = static_cast<int>(a.rows());
+    for (int j = 0; j < n; ++j) {
+      double d = a(j, j);
+      for (int k = 0; k < j; ++k) d -= l(j, k) * l(j, k);
+      if (!(d > 0.0)) return false;
+      const double ljj = std::sqrt(d);
+      l(j, j) = ljj;
+      const double inv = 1.0 / ljj;
+      inv_diag(j) = inv;
+      for (int i = j + 1; i < n; ++i) {
+        double s = a(i, j);
+        for (int k = 0; k < j; ++k) s -= l(i, k) * l(j, k);
+        l(i, j) = s * inv;
       }
     }
-    b = f.transpositionsP().transpose() * t;
+    return true;
+  }
+  // X <- A^-1 X = L^-T L^-1 X (forward, then back substitution) for the
+  // factor of choleskyFactor; X row-major, so that each step is one
+  // vectorised row operation over all right-hand sides.
+  template <class MatT, class VecT, class RowMatT>
+  static void choleskySolveInPlace(const MatT& l, const VecT& inv_diag, RowMatT& x) {
+    const int n = static_cast<int>(l.rows());
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k < i; ++k) x.row(i) -= l(i, k) * x.row(k);
+      x.row(i) *= inv_diag(i);
+    }
+    for (int i = n - 1; i >= 0; --i) {
+      for (int k = i + 1; k < n; ++k) x.row(i) -= l(k, i) * x.row(k);
+      x.row(i) *= inv_diag(i);
+    }
   }
 
   template <int M>
@@ -197,8 +218,11 @@ class RtsSmoother {
     using SMat = Eigen::Matrix<double, M, M, 0, kMax, kMax>;
     const int n = n_;
     SVec xs_next(n), xpred_next(n), xf(n), xp(n), dx(n);
-    SMat ps_next(n, n), ppred_next(n, n), phi_next(n, n), pf(n, n), pp(n, n), ct(n, n), dp(n, n), ps(n, n);
-    Eigen::LDLT<SMat> ldlt(n);
+    SMat ps_next(n, n), ppred_next(n, n), phi_next(n, n), pf(n, n), pp(n, n), dp(n, n), ps(n, n);
+    using SMatRow = Eigen::Matrix<double, M, M, Eigen::RowMajor, kMax, kMax>;
+    SMat l(n, n), gt(n, n), c(n, n);
+    SMatRow x(n, n);
+    SVec inv_diag(n);
     // The last record of the run: smoothed = filtered.
     std::size_t k = records_.size() - 1;
     loadFiltered(k, xs_next, ps_next);
@@ -210,23 +234,24 @@ class RtsSmoother {
       loadFiltered(k, xf, pf);
       loadPredicted(k, xp, pp);
       if (!next_starts_segment) {
-        ldlt.compute(ppred_next);
-        if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) {
+        // C^T = (P_k+1-)^-1 (Phi P_k+) by a Cholesky solve. The products
+        // are lazyProduct: coefficient-wise, vectorised for the fixed sizes
+        // (Eigen would otherwise take its blocked GEMM kernel for 8 x 8).
+        if (!choleskyFactor(ppred_next, l, inv_diag)) {
           throw Error(ErrorCode::kNumerical, "RTS smoother: predicted covariance not positive definite",
                       ErrorContext{"", static_cast<std::int64_t>(k + 1), 0, "P-", "positive definite", "singular"});
         }
-        // C^T = (P_k+1-)^-1 Phi P_k+
-        ct.noalias() = phi_next.lazyProduct(pf);
-        ldltSolveInPlace(ldlt, ct);
-        // (lazyProduct: coefficient-wise products; for 8 x 8 Eigen would
-        // otherwise take its blocked GEMM kernel)
+        gt.noalias() = pf.lazyProduct(phi_next.transpose());  // (Phi P+)^T, P+ symmetric
+        x = gt.transpose();                                   // Phi P+ (a plain copy: x is row-major)
+        choleskySolveInPlace(l, inv_diag, x);                 // C^T
+        c = x.transpose();                                    // (a plain copy again)
         // x^s = x+ + C (x_k+1^s - x_k+1-), P^s = P+ + C (P_k+1^s - P_k+1-) C^T
         dx = xs_next - xpred_next;
-        xs_next.noalias() = xf + ct.transpose() * dx;
+        xs_next.noalias() = xf + c * dx;
         dp = ps_next - ppred_next;
-        ps.noalias() = ct.transpose().lazyProduct(dp);
+        ps.noalias() = c.lazyProduct(dp);
         ps_next = pf;
-        ps_next.noalias() += ps.lazyProduct(ct);
+        ps_next.noalias() += ps.lazyProduct(c.transpose());
         ps = 0.5 * (ps_next + ps_next.transpose());
         ps_next = ps;
       } else {
@@ -250,50 +275,76 @@ class RtsSmoother {
     values_.resize(offset + count);
     return values_.data() + offset;
   }
+  // The copies between the full N-state quantities and the stored active
+  // ones: `at(i)` maps an active index to the full one. With the active
+  // states a prefix 0..n-1 (the RDEKF's [r v cb cf] and its extensions in
+  // order) the mapping is the identity and the indirection is left out.
+  template <class F>
+  void forActive(F&& f) const {
+    if (contiguous_) {
+      f([](int i) { return i; });
+    } else {
+      f([this](int i) { return active_[i]; });
+    }
+  }
   std::size_t pushVector(const Vec& x) {
     std::size_t o = 0;
     double* v = grow(static_cast<std::size_t>(n_), o);
-    for (int i = 0; i < n_; ++i) v[i] = x[active_[i]];
+    forActive([&](auto at) {
+      for (int i = 0; i < n_; ++i) v[i] = x[at(i)];
+    });
     return o;
   }
   void writeVector(std::size_t o, const Vec& x) {
-    for (int i = 0; i < n_; ++i) values_[o + i] = x[active_[i]];
+    forActive([&](auto at) {
+      for (int i = 0; i < n_; ++i) values_[o + i] = x[at(i)];
+    });
   }
   std::size_t pushPacked(const Mat& p) {
     std::size_t o = 0;
     double* v = grow(static_cast<std::size_t>(n_ * (n_ + 1) / 2), o);
-    for (int i = 0; i < n_; ++i)
-      for (int j = i; j < n_; ++j) *v++ = p(active_[i], active_[j]);
+    forActive([&](auto at) {
+      for (int i = 0; i < n_; ++i)
+        for (int j = i; j < n_; ++j) *v++ = p(at(i), at(j));
+    });
     return o;
   }
   void writePacked(std::size_t o, const Mat& p) {
-    for (int i = 0; i < n_; ++i)
-      for (int j = i; j < n_; ++j) values_[o++] = p(active_[i], active_[j]);
+    forActive([&](auto at) {
+      for (int i = 0; i < n_; ++i)
+        for (int j = i; j < n_; ++j) values_[o++] = p(at(i), at(j));
+    });
   }
   std::size_t pushFull(const Mat& m) {
     std::size_t o = 0;
     double* v = grow(static_cast<std::size_t>(n_ * n_), o);
-    for (int i = 0; i < n_; ++i)
-      for (int j = 0; j < n_; ++j) *v++ = m(active_[i], active_[j]);
+    forActive([&](auto at) {  // column-major, as loadFull reads it
+      for (int j = 0; j < n_; ++j)
+        for (int i = 0; i < n_; ++i) *v++ = m(at(i), at(j));
+    });
     return o;
   }
   template <class MatT>
   void loadFull(std::size_t o, MatT& m) const {
-    const double* v = values_.data() + o;
-    for (int i = 0; i < n_; ++i)
-      for (int j = 0; j < n_; ++j) m(i, j) = *v++;
+    const int n = static_cast<int>(m.rows());
+    using Stored = Eigen::Matrix<double, MatT::RowsAtCompileTime, MatT::ColsAtCompileTime>;
+    m = Eigen::Map<const Stored>(values_.data() + o, n, n);
   }
   template <class MatT>
   void loadPackedInto(std::size_t o, MatT& p) const {
+    const int n = static_cast<int>(p.rows());
     const double* v = values_.data() + o;
-    for (int i = 0; i < n_; ++i)
-      for (int j = i; j < n_; ++j) p(i, j) = p(j, i) = *v++;
+    for (int i = 0; i < n; ++i)
+      for (int j = i; j < n; ++j) p(i, j) = p(j, i) = *v++;
   }
   template <class VecT>
   void loadVectorInto(std::size_t o, VecT& x) const {
+    const int n = static_cast<int>(x.rows());
     const double* v = values_.data() + o;
-    for (int i = 0; i < n_; ++i) x(i) = v[i];
+    for (int i = 0; i < n; ++i) x(i) = v[i];
   }
+  // (In the packed and vector copies m.rows() = n_ is a compile-time
+  // constant for the fixed sizes: the loops unroll.)
   template <class VecT, class MatT>
   void loadFiltered(std::size_t k, VecT& x, MatT& p) const {
     loadVectorInto(records_[k].x_offset, x);
@@ -315,16 +366,20 @@ class RtsSmoother {
     // record without update shares one slot for both), so the slot can take
     // the smoothed values.
     Record& r = records_[k];
+    const int n = static_cast<int>(x.rows());
     double* v = values_.data() + r.x_offset;
-    for (int i = 0; i < n_; ++i) v[i] = x(i);
+    for (int i = 0; i < n; ++i) v[i] = x(i);
     v = values_.data() + r.p_offset;
-    for (int i = 0; i < n_; ++i)
-      for (int j = i; j < n_; ++j) *v++ = p(i, j);
-    for (int i = 0; i < n_; ++i) r.x_full[active_[i]] = x(i);
+    for (int i = 0; i < n; ++i)
+      for (int j = i; j < n; ++j) *v++ = p(i, j);
+    forActive([&](auto at) {
+      for (int i = 0; i < n_; ++i) r.x_full[at(i)] = x(i);
+    });
   }
 
   std::vector<int> active_;
   int n_ = N;
+  bool contiguous_ = false;  // active_ == 0..n_-1
   std::vector<Record> records_;
   std::vector<double> values_;
   bool smoothed_ = false;
