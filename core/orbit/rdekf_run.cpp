@@ -117,6 +117,13 @@ RdekfRunResult runRdekf(const RdekfConfig& config, const ArcFrame& frame, const 
   long long j = static_cast<long long>(std::ceil((tau_ic - tau_start) / h_out - 1e-9));
   if (j < 0) j = 0;
   const double span = std::max(tau_stop - tau_ic, 1e-9);
+  // Room for every output state up front (a day at 1 s is 86,400 states of
+  // ~0.2 kB: growing by doubling would copy them ~17 times over).
+  const double outputs = std::floor((tau_stop - tau_start) / h_out + 1e-9) - static_cast<double>(j) + 1.0;
+  if (outputs > 0.0) {
+    result.states.reserve(static_cast<std::size_t>(outputs));
+    if (options.smooth) record_of_output.reserve(static_cast<std::size_t>(outputs));
+  }
   double next_progress = 0.0;
 
   // Epochs after the initial condition and up to stop.
@@ -126,6 +133,7 @@ RdekfRunResult runRdekf(const RdekfConfig& config, const ArcFrame& frame, const 
     ++result.epochs_available;
     if (scheduled[i]) ++result.epochs_scheduled;
   }
+  result.epochs.reserve(static_cast<std::size_t>(result.epochs_available));
   if (smoother) {
     // One record per prediction step (at most one step per step_s, plus one
     // per epoch or output instant that splits a step) and one update per

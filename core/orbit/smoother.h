@@ -23,8 +23,10 @@
 // at 1 s with 10 s measurements ~0.9 kB per step, ~80 MB for a day.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <memory>
 #include <numeric>
 #include <vector>
 
@@ -272,7 +274,7 @@ class RtsSmoother {
   // Appends `count` doubles and returns a pointer to the first.
   double* grow(std::size_t count, std::size_t& offset) {
     offset = values_.size();
-    values_.resize(offset + count);
+    values_.grow(count);
     return values_.data() + offset;
   }
   // The copies between the full N-state quantities and the stored active
@@ -381,7 +383,35 @@ class RtsSmoother {
   int n_ = N;
   bool contiguous_ = false;  // active_ == 0..n_-1
   std::vector<Record> records_;
-  std::vector<double> values_;
+  // Doubles appended without value-initialisation (every slot is written
+  // by its push right after it is grown): a std::vector's resize() would
+  // zero the ~80 MB of a day's records first, a pass over memory as long as
+  // the records themselves.
+  class Values {
+   public:
+    std::size_t size() const { return size_; }
+    double* data() { return buf_.get(); }
+    const double* data() const { return buf_.get(); }
+    double& operator[](std::size_t i) { return buf_[i]; }
+    void reserve(std::size_t n) {
+      if (n > cap_) reallocate(n);
+    }
+    void grow(std::size_t count) {
+      if (size_ + count > cap_) reallocate(std::max({2 * cap_, size_ + count, std::size_t{1024}}));
+      size_ += count;
+    }
+
+   private:
+    void reallocate(std::size_t cap) {
+      auto b = std::make_unique_for_overwrite<double[]>(cap);
+      std::copy(buf_.get(), buf_.get() + size_, b.get());
+      buf_ = std::move(b);
+      cap_ = cap;
+    }
+    std::unique_ptr<double[]> buf_;
+    std::size_t size_ = 0, cap_ = 0;
+  };
+  Values values_;
   bool smoothed_ = false;
 };
 
