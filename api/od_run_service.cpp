@@ -19,6 +19,7 @@
 #include "core/orbit/initial_conditions.h"
 #include "core/orbit/measurement_schedule.h"
 #include "core/orbit/rdekf_measurements.h"
+#include "core/orbit/rdekf_recommended.h"
 #include "core/orbit/rdekf_run.h"
 #include "ogns_version.h"
 #include "storage/element_set_store.h"
@@ -80,12 +81,21 @@ Json fullConfiguration(const std::string& method, const Json& c) {
   } else if (method == "rdekf") {
     rejectUnknownFields(c, {"force_model", "observable", "sigma_pseudorange_m", "noise", "initial_condition",
                             "ephemeris", "output_step_s", "measurement_interval_s", "ttff_s", "smooth",
-                            "fit_margin_s"});
+                            "fit_margin_s", "preset", "antenna_up_m", "carrier_smoothing_s"});
     f["force_model"] = optionalString(c, "force_model", 20).value_or("tbj2");
     (void)forceModel(f["force_model"].get<std::string>());
-    f["observable"] = pickString(c, "observable", "c1", {"c1", "p1", "if-p1p2", "if-c1p2"});
-    const bool combination = f["observable"].get<std::string>().rfind("if-", 0) == 0;
-    f["sigma_pseudorange_m"] = optionalNumber(c, "sigma_pseudorange_m", 0.01, 1000).value_or(combination ? 2.0 : 1.5);
+    // The measurement set-up: what is not given here is the recommended one
+    // for the stored observations and the satellite (core/orbit/rdekf_recommended.h),
+    // or the thesis's with preset = thesis; null = decided from the inputs
+    // (the run's message and metrics say what was used).
+    f["preset"] = pickString(c, "preset", "recommended", {"recommended", "thesis"});
+    f["observable"] = pickString(c, "observable", "auto", {"auto", "c1", "p1", "if-p1p2", "if-c1p2"});
+    if (auto v = optionalNumber(c, "sigma_pseudorange_m", 0.01, 1000)) f["sigma_pseudorange_m"] = *v;
+    else f["sigma_pseudorange_m"] = nullptr;
+    if (auto v = optionalNumber(c, "antenna_up_m", -10, 10)) f["antenna_up_m"] = *v;
+    else f["antenna_up_m"] = nullptr;
+    if (auto v = optionalNumber(c, "carrier_smoothing_s", 0, 7200)) f["carrier_smoothing_s"] = *v;
+    else f["carrier_smoothing_s"] = nullptr;
     f["noise"] = pickString(c, "noise", "psd", {"psd", "thesis"});
     f["initial_condition"] = pickString(c, "initial_condition", "sps", {"sps", "sgp4"});
     f["ephemeris"] = pickString(c, "ephemeris", "broadcast", {"broadcast", "precise"});
@@ -202,6 +212,7 @@ Inputs readInputs(storage::Database& db, const OdRunRequest& r, const Json& cfg)
 struct Computed {
   std::vector<storage::OdState> states;
   std::vector<std::pair<std::string, double>> metrics;
+  std::string note;  // added to the run's message (e.g. the RDEKF's measurement set-up)
 };
 
 // The Earth orientation a run's frame conversions used, as run metrics
@@ -312,12 +323,25 @@ orbit::InitialCondition spsInitialCondition(const Inputs& in) {
 
 Computed computeRdekf(const Inputs& in, const OdRunRequest& r, const Json& cfg, JobContext& ctx) {
   Computed out;
-  const orbit::PseudorangeObservable observable = orbit::parsePseudorangeObservable(cfg["observable"].get<std::string>());
+  // The measurement set-up (core/orbit/rdekf_recommended.h): from what every
+  // stored type set of the window holds and the satellite's known antenna
+  // offset, with what the configuration states.
+  std::vector<orbit::ObservationContent> contents;
+  for (const storage::ObsTypeSet& ts : in.obs.type_sets) contents.push_back(orbit::observationContent(headerOf(ts)));
+  orbit::RdekfSetupOverrides ov;
+  if (cfg["observable"] != "auto") ov.observable = orbit::parsePseudorangeObservable(cfg["observable"].get<std::string>());
+  if (cfg["sigma_pseudorange_m"].is_number()) ov.sigma_pseudorange_m = cfg["sigma_pseudorange_m"].get<double>();
+  if (cfg["antenna_up_m"].is_number()) ov.antenna_up_m = cfg["antenna_up_m"].get<double>();
+  if (cfg["carrier_smoothing_s"].is_number()) ov.carrier_smoothing_s = cfg["carrier_smoothing_s"].get<double>();
+  ov.satellite_name = in.satellite.name;
+  const orbit::RdekfMeasurementSetup setup = orbit::recommendedRdekfSetup(
+      orbit::commonContent(contents), cfg["preset"] == "thesis" ? orbit::RdekfPreset::kThesis : orbit::RdekfPreset::kRecommended,
+      ov);
+  const orbit::PseudorangeObservable observable = setup.observable;
   const orbit::ForceModelConfig model = forceModel(cfg["force_model"].get<std::string>());
-  const double sigma = cfg["sigma_pseudorange_m"].get<double>();
-  orbit::RdekfConfig config =
-      cfg["noise"] == "thesis" ? orbit::RdekfConfig::thesis(model, sigma) : orbit::RdekfConfig::forModel(model, sigma);
+  const orbit::RdekfConfig config = setup.filterConfig(model, cfg["noise"] == "thesis");
   config.validate();
+  out.note = "measurements " + setup.describe();
 
   ctx.progress(0.1, "rdekf: building measurements");
   orbit::MeasurementBuildOptions mo;
@@ -333,8 +357,8 @@ Computed computeRdekf(const Inputs& in, const OdRunRequest& r, const Json& cfg, 
     if (builders[in.obs.type_set_index[i]]->build(in.obs.epochs[i], me)) epochs.push_back(me);
   }
   if (epochs.empty()) {
-    throw Error(ErrorCode::kUnprocessable, "no usable measurement epoch in the window (observable " +
-                                               cfg["observable"].get<std::string>() + ")",
+    throw Error(ErrorCode::kUnprocessable, std::string("no usable measurement epoch in the window (observable ") +
+                                               orbit::pseudorangeObservableName(observable) + ")",
                 {.field = "configuration.observable"});
   }
   orbit::MeasurementSchedule schedule;
@@ -359,6 +383,7 @@ Computed computeRdekf(const Inputs& in, const OdRunRequest& r, const Json& cfg, 
   ro.stop = r.stop;
   ro.output_step_s = cfg["output_step_s"].get<double>();
   ro.smooth = cfg["smooth"].get<bool>();
+  ro.carrier_smoothing = setup.carrierSmoothing();
   ro.progress = [&](double f) { ctx.progress(0.15 + 0.75 * f, "rdekf: filtering"); };
   const orbit::RdekfRunResult run = orbit::runRdekf(config, frame, epochs, schedule, ic, ro);
   for (const orbit::RdekfOutputState& s : ro.smooth ? run.smoothed : run.states) {
@@ -379,7 +404,14 @@ Computed computeRdekf(const Inputs& in, const OdRunRequest& r, const Json& cfg, 
                  {"pseudoranges_used", static_cast<double>(c.pseudoranges_used)},
                  {"divergences", static_cast<double>(c.divergences)},
                  {"reinitialisations", static_cast<double>(c.reinitialisations)},
-                 {"duty_cycle", run.duty_cycle}};
+                 {"duty_cycle", run.duty_cycle},
+                 {"antenna_up_m", setup.antenna_up_m},
+                 {"carrier_smoothing_s", setup.carrier_smoothing_s},
+                 {"sigma_pseudorange_m", setup.sigma_pseudorange_m},
+                 {"ionosphere_free", observable == orbit::PseudorangeObservable::kIonoFreeP1P2 ||
+                                             observable == orbit::PseudorangeObservable::kIonoFreeC1P2
+                                         ? 1.0
+                                         : 0.0}};
   addEopMetrics(out, eop);
   return out;
 }
@@ -540,7 +572,8 @@ OdRunResult runOdRun(storage::Database& db, const OdRunRequest& r, JobContext& c
       for (const auto& [name, value] : c.metrics) runs.setMetric(rec.id, name, value);
       runs.finish(rec.id, storage::RunStatus::kSucceeded,
                   std::to_string(c.states.size()) + " states; ephemeris " +
-                      (in->ephemeris_description.empty() ? std::string("none") : in->ephemeris_description));
+                      (in->ephemeris_description.empty() ? std::string("none") : in->ephemeris_description) +
+                      (c.note.empty() ? std::string() : "; " + c.note));
     });
     res.status = storage::RunStatus::kSucceeded;
     res.states = static_cast<std::int64_t>(c.states.size());

@@ -18,8 +18,13 @@
 //   sps:   mode thesis|best (best), observable auto|c1|p1|p2|if-p1p2|if-c1p2
 //          (auto), ephemeris broadcast|precise (broadcast), raim (true),
 //          elevation_mask_deg, fit_margin_s (60)
-//   rdekf: force_model tb|tbj2|zonal|NxM (tbj2), observable c1|p1|if-p1p2|if-c1p2 (c1),
-//          sigma_pseudorange_m (1.5 for c1/p1, 2.0 for the combinations),
+//   rdekf: force_model tb|tbj2|zonal|NxM (tbj2), preset recommended|thesis (recommended),
+//          observable auto|c1|p1|if-p1p2|if-c1p2 (auto), antenna_up_m, carrier_smoothing_s,
+//          sigma_pseudorange_m: unset = the recommended measurement set-up for the stored
+//          observations and the satellite (core/orbit/rdekf_recommended.h: if-p1p2 when P1
+//          and P2 are stored, else c1; GRACE A/B antenna 0.45 m; smoothing 300 s when the
+//          carrier phases are stored; 1.5 m for c1/p1, 2.0 m for the combinations), or with
+//          preset thesis raw c1 without antenna offset or smoothing,
 //          noise psd|thesis (psd), initial_condition sps|sgp4 (sps),
 //          ephemeris broadcast|precise (broadcast), output_step_s (10),
 //          measurement_interval_s (0 = every epoch), ttff_s (180), smooth (false)

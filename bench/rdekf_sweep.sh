@@ -26,7 +26,7 @@ threads="${OGNS_SWEEP_THREADS:-1}"
 A="$data/grace-a-2007-080"
 B="$data/grace-b-2010-208"
 ours=(--observable if-p1p2 --carrier-smoothing 300 --antenna-up 0.45)
-thesis=(--observable c1)
+thesis=(--thesis)  # raw C1, no antenna offset, no carrier smoothing (core/orbit/rdekf_recommended.h)
 
 sweep() {  # name title args...
   local name="$1" title="$2"

@@ -302,9 +302,13 @@ void runSim(SimFlags o) {
     throw Error(ErrorCode::kInvalidArgument, "no targets: give --targets FILE or --target Name:lat,lon",
                 {.field = "targets"});
   }
-  const orbit::RdekfConfig filter = rdekf::buildConfig(o.filter);
-  const orbit::PseudorangeObservable observable = orbit::parsePseudorangeObservable(o.filter.observable);
-  const DayData d = loadDay(o, observable, progress);
+  // The measurement set-up of the fine navigator: the recommended one for
+  // the file (core/orbit/rdekf_recommended.h), --thesis, or the flags.
+  const orbit::RdekfMeasurementSetup setup =
+      rdekf::measurementSetup(o.filter, orbit::observationContent(rdekf::readObservationHeader(o.obs)));
+  progress("measurements " + setup.describe());
+  const orbit::RdekfConfig filter = rdekf::buildConfig(o.filter, setup);
+  const DayData d = loadDay(o, setup.observable, progress);
 
   const auto truth = flyby::readOrbitFile(o.truth, o.truth_sat);
   const Instant day0 = d.epochs.front().t, day1 = d.epochs.back().t;
@@ -357,7 +361,7 @@ void runSim(SimFlags o) {
   cfg.schedule.ephemeris_source = sgp4.describe();
   RdekfFineNavigatorConfig fc;
   fc.filter = filter;
-  fc.smoothing = rdekf::carrierSmoothing(o.filter);
+  fc.smoothing = setup.carrierSmoothing();
   fc.measurement_interval_s = o.meas_interval_s;
   fc.grid_start = start;
 
@@ -466,10 +470,6 @@ void runSim(SimFlags o) {
 
 void setupOgnsSim(CLI::App& app) {
   auto o = std::make_shared<SimFlags>();
-  // "Our" RDEKF set-up of the GRACE-A acceptance runs (tests/server/cmd_rdekf_ref_test.cpp).
-  o->filter.observable = "if-p1p2";
-  o->filter.antenna_up = 0.45;
-  o->filter.smoothing_window = 300.0;
   CLI::App* cmd = app.add_subcommand("ogns-sim", "the OGNS GPS duty-cycle run (thesis 4.2) on a real day, scored vs truth");
   cmd->footer(
       "Example (the GRACE-A day; the coarse TLE is fitted to the SPS fixes of the first 3 h):\n"

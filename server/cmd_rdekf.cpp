@@ -211,13 +211,17 @@ json countersJson(const orbit::RdekfCounters& c) {
 void runRdekfCommand(const RdekfOptions& o) {
   Progress progress(!o.quiet && !o.json);
   progress.quiet_ = o.quiet;
-  const orbit::RdekfConfig config = rdekf::buildConfig(o.filter);
+  // The measurement set-up: the recommended one for what the file holds
+  // (core/orbit/rdekf_recommended.h), the thesis's with --thesis, the flags where given.
+  const orbit::RdekfMeasurementSetup setup =
+      rdekf::measurementSetup(o.filter, orbit::observationContent(rdekf::readObservationHeader(o.obs)));
+  const orbit::RdekfConfig config = rdekf::buildConfig(o.filter, setup);
+  progress.line("measurements " + setup.describe());
   std::string eph_text;
   progress.line("reading ephemeris");
   const std::unique_ptr<EphemerisSource> eph = rdekf::loadEphemeris(o.eph, &eph_text);
   progress.line("reading observations " + o.obs);
-  const rdekf::Observations obs = rdekf::loadObservations(
-      o.obs, *eph, orbit::parsePseudorangeObservable(o.filter.observable));
+  const rdekf::Observations obs = rdekf::loadObservations(o.obs, *eph, setup.observable);
   if (obs.epochs.empty()) {
     throw Error(ErrorCode::kUnprocessable, "the observation file has no observation epochs",
                 ErrorContext{o.obs, 0, 0, "epochs", ">= 1", "0"});
@@ -288,7 +292,7 @@ void runRdekfCommand(const RdekfOptions& o) {
   ro.output_step_s = config.step_s;
   ro.smooth = o.smooth;
   ro.store_residuals = !o.residuals.empty();
-  ro.carrier_smoothing = rdekf::carrierSmoothing(o.filter);
+  ro.carrier_smoothing = setup.carrierSmoothing();
   ro.progress = [&](double f) { progress.fraction("filtering", f); };
   progress.line(config.describe() + "; " + schedule.describe() + "; IC " + ic.description);
   const auto t0 = std::chrono::steady_clock::now();
@@ -314,6 +318,14 @@ void runRdekfCommand(const RdekfOptions& o) {
   j["observations"] = o.obs;
   j["ephemeris"] = eph_text;
   j["observable"] = obs.observable;
+  j["measurement_setup"] = {{"preset", orbit::rdekfPresetName(setup.preset)},
+                            {"observable", orbit::pseudorangeObservableName(setup.observable)},
+                            {"observable_reason", setup.observable_reason},
+                            {"antenna_up_m", setup.antenna_up_m},
+                            {"antenna_source", setup.antenna_source},
+                            {"carrier_smoothing_s", setup.carrier_smoothing_s},
+                            {"sigma_pseudorange_m", setup.sigma_pseudorange_m},
+                            {"description", setup.describe()}};
   j["config"] = run.config;
   j["schedule"] = run.schedule;
   j["duty_cycle"] = run.duty_cycle;
@@ -367,6 +379,7 @@ void runRdekfCommand(const RdekfOptions& o) {
   }
   std::printf("RDEKF  %s\n", run.config.c_str());
   std::printf("data   %s, %s, %s\n", o.obs.c_str(), obs.observable.c_str(), eph_text.c_str());
+  std::printf("set-up %s\n", setup.describe().c_str());
   std::printf("span   %s .. %s, %zu states; %s (duty cycle %.1f %%)\n", formatGpsTime(start).c_str(),
               formatGpsTime(stop).c_str(), run.states.size(), run.schedule.c_str(), 100.0 * run.duty_cycle);
   std::printf("IC     %s\n", ic.description.c_str());
@@ -425,6 +438,9 @@ void setupRdekf(CLI::App& app) {
       "Reduced-dynamic EKF orbit determination from GPS pseudoranges (thesis Sec. 3.4, Algorithms 3.3-3.4):\n"
       "Cowell/RK4 prediction at 1 s, pseudorange updates at the scheduled epochs, Joseph covariance update,\n"
       "innovation gating, post-fit exclusion, clock-jump and divergence handling; optional RTS smoother.\n"
+      "Defaults: the recommended measurement set-up for the file (P1/P2 ionosphere-free when present, else C1;\n"
+      "antenna offset from the header or the satellite, GRACE A/B 0.45 m; carrier smoothing 300 s); --thesis\n"
+      "gives the thesis's raw C1 without antenna offset or smoothing.\n"
       "Example (GRACE-A, whole day, 10 s measurements, thesis TBJ2 model, error against the truth orbit):\n"
       "  ogns rdekf --obs ../shared/data/grace-a-2007-080/graa0800.07o.gz \\\n"
       "             --nav ../shared/data/grace-a-2007-080/brdc0800.07n.gz --model tbj2 --meas-interval 10 \\\n"

@@ -62,6 +62,10 @@ std::unique_ptr<EphemerisSource> loadEphemeris(const EphemerisFiles& files, std:
   return std::make_unique<PreciseEphemeris>(std::move(sp3.orbit), std::move(sp3.clock), std::move(clk));
 }
 
+ObservationHeader readObservationHeader(const std::string& path) {
+  return ingest::RinexObsReader::open(path).header();
+}
+
 Observations loadObservations(const std::string& path, const EphemerisSource& ephemeris,
                               orbit::PseudorangeObservable observable, const std::function<void(double)>& progress) {
   Observations out;
@@ -249,21 +253,6 @@ std::vector<orbit::ReceiverOnWindow> readScheduleCsv(const std::string& path) {
   return w;
 }
 
-double defaultPseudorangeSigma(orbit::PseudorangeObservable o) {
-  // Tuned on GRACE-A 2007-03-21 (bench/RESULTS.md, RDEKF section): the
-  // post-fit residual RMS of the 10 s TBJ2 run, i.e. receiver noise +
-  // multipath + broadcast orbit/clock error (SISRE ~1 m) + for C1/P1 the
-  // unmodelled ionosphere above 470 km; the combination triples the code
-  // noise but removes the ionosphere.
-  switch (o) {
-    case orbit::PseudorangeObservable::kC1:
-    case orbit::PseudorangeObservable::kP1: return 1.5;
-    case orbit::PseudorangeObservable::kIonoFreeP1P2:
-    case orbit::PseudorangeObservable::kIonoFreeC1P2: return 2.0;
-  }
-  return 1.5;
-}
-
 void addFilterOptions(CLI::App* cmd, FilterFlags& f) {
   cmd->add_option("--model", f.model,
                   "force model: tb, tbj2, j2j6, 8x8, 12x12, 20x20, best (= 20x20+sunmoon); add +sunmoon, +drag, +srp")
@@ -289,17 +278,23 @@ void addFilterOptions(CLI::App* cmd, FilterFlags& f) {
   cmd->add_option("--elevation-mask", f.elevation_mask_deg, "mask above the local horizontal plane [deg]");
   cmd->add_flag("--no-clock-geometry", f.no_clock_geometry,
                 "do not move the reception point by the receiver clock offset (the thesis's model)");
+  cmd->add_flag("--thesis", f.thesis,
+                "the thesis's measurement set-up: raw C1, no antenna offset, no carrier smoothing (the flags below "
+                "still override it)");
   cmd->add_option("--antenna-up", f.antenna_up,
-                  "GPS antenna phase centre above the centre of mass along the local vertical [m] (GRACE ~0.5)")
-      ->capture_default_str();
-  cmd->add_option("--observable", f.observable, "pseudorange: c1 (thesis), p1, if-p1p2 (ionosphere-free), if-c1p2")
-      ->check(CLI::IsMember({"c1", "p1", "if", "if-p1p2", "if-c1p2"}))
+                  "GPS antenna phase centre above the centre of mass along the local vertical [m]; default: the file "
+                  "header's ANTENNA: DELTA H, else the satellite's known value (GRACE A/B 0.45), else 0");
+  cmd->add_option("--satellite", f.satellite,
+                  "satellite name for its known antenna offset (default: the file's MARKER NAME)");
+  cmd->add_option("--observable", f.observable,
+                  "pseudorange: auto (if-p1p2 when the file has P1 and P2, else c1), c1 (thesis), p1, if-p1p2 "
+                  "(ionosphere-free), if-c1p2")
+      ->check(CLI::IsMember({"auto", "c1", "p1", "if", "if-p1p2", "if-c1p2"}))
       ->capture_default_str();
   cmd->add_option("--carrier-smoothing", f.smoothing_window,
                   "carrier-smooth the pseudoranges over this window [s] while the receiver tracks (Hatch filter); "
-                  "0 = raw")
-      ->check(CLI::Range(0.0, 7200.0))
-      ->capture_default_str();
+                  "0 = raw; default 300 when the file has the observable's carrier phases")
+      ->check(CLI::Range(0.0, 7200.0));
   cmd->add_option("--step", f.step, "filter step [s]")->check(CLI::Range(0.01, 60.0))->capture_default_str();
 }
 
@@ -356,19 +351,20 @@ Sgp4State sgp4StateAt(const std::string& tle_path, const Instant& t, std::int64_
   return out;
 }
 
-std::optional<orbit::CarrierSmoothingConfig> carrierSmoothing(const FilterFlags& f) {
-  if (f.smoothing_window <= 0.0) return std::nullopt;
-  orbit::CarrierSmoothingConfig c;
-  c.window_s = f.smoothing_window;
-  return c;
+orbit::RdekfMeasurementSetup measurementSetup(const FilterFlags& f, const orbit::ObservationContent& content) {
+  orbit::RdekfSetupOverrides o;
+  if (f.observable != "auto") o.observable = orbit::parsePseudorangeObservable(f.observable);
+  o.antenna_up_m = f.antenna_up;
+  o.carrier_smoothing_s = f.smoothing_window;
+  o.sigma_pseudorange_m = f.sigma_rho;
+  o.satellite_name = f.satellite;
+  return orbit::recommendedRdekfSetup(content, f.thesis ? orbit::RdekfPreset::kThesis : orbit::RdekfPreset::kRecommended,
+                                      o);
 }
 
-orbit::RdekfConfig buildConfig(const FilterFlags& f) {
-  const orbit::PseudorangeObservable obs = orbit::parsePseudorangeObservable(f.observable);
+orbit::RdekfConfig buildConfig(const FilterFlags& f, const orbit::RdekfMeasurementSetup& setup) {
   const orbit::ForceModelConfig model = parseForceModel(f.model);
-  const double sigma_rho = f.sigma_rho.value_or(defaultPseudorangeSigma(obs));
-  orbit::RdekfConfig c =
-      f.noise == "thesis" ? orbit::RdekfConfig::thesis(model, sigma_rho) : orbit::RdekfConfig::forModel(model, sigma_rho);
+  orbit::RdekfConfig c = setup.filterConfig(model, f.noise == "thesis");
   c.step_s = f.step;
   c.stm = f.stm == "variational" ? orbit::StmMethod::kVariational : orbit::StmMethod::kTaylor2;
   if (f.q) c.noise.accel_psd_m2ps3 = *f.q;
@@ -385,7 +381,6 @@ orbit::RdekfConfig buildConfig(const FilterFlags& f) {
   if (f.empirical_tau) c.empirical.tau_s = *f.empirical_tau;
   if (f.elevation_mask_deg) c.robust.elevation_mask_rad = *f.elevation_mask_deg * 3.14159265358979323846 / 180.0;
   c.clock_offset_in_geometry = !f.no_clock_geometry;
-  c.antenna_up_m = f.antenna_up;
   c.validate();
   return c;
 }

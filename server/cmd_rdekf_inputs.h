@@ -23,6 +23,7 @@
 #include "core/orbit/initial_conditions.h"
 #include "core/orbit/measurement_schedule.h"
 #include "core/orbit/rdekf_measurements.h"
+#include "core/orbit/rdekf_recommended.h"
 
 namespace ogns::server::rdekf {
 
@@ -46,6 +47,9 @@ struct Observations {
   orbit::MeasurementBuildStats stats;
   std::string observable;
 };
+
+// The header only (for the measurement set-up before the epochs are read).
+ObservationHeader readObservationHeader(const std::string& path);
 
 // Reads the whole file (RINEX 2/3/4, gzip, Hatanaka). `progress(fraction)`
 // is called now and then when given.
@@ -81,8 +85,11 @@ orbit::ForceModelConfig parseForceModel(const std::string& name);
 // naming file:line for anything else.
 std::vector<orbit::ReceiverOnWindow> readScheduleCsv(const std::string& path);
 
-// The filter options shared by `ogns rdekf` and `ogns rdekf-sweep`; unset
-// values keep RdekfConfig::forModel's defaults.
+// The filter options shared by `ogns rdekf`, `ogns rdekf-sweep` and
+// `ogns ogns-sim`; unset values keep RdekfConfig::forModel's defaults, and the
+// measurement set-up (observable, antenna offset, carrier smoothing) not given
+// is the recommended one for the file (core/orbit/rdekf_recommended.h), or
+// the thesis's with --thesis.
 struct FilterFlags {
   std::string model = "tbj2";
   std::string stm = "taylor";        // taylor | variational
@@ -99,15 +106,21 @@ struct FilterFlags {
   std::optional<double> empirical_tau;    // their correlation time [s]
   std::optional<double> elevation_mask_deg;
   bool no_clock_geometry = false;
-  double antenna_up = 0.0;            // antenna phase centre above the centre of mass [m]
-  std::string observable = "c1";
-  double smoothing_window = 0.0;      // carrier smoothing window [s]; 0 = raw pseudoranges
+  std::optional<double> antenna_up;   // antenna phase centre above the centre of mass [m]
+  std::string observable = "auto";    // auto | c1 | p1 | if-p1p2 | if-c1p2
+  std::optional<double> smoothing_window;  // carrier smoothing window [s]; 0 = raw pseudoranges
+  bool thesis = false;                // the thesis's measurement set-up: C1 raw, no antenna offset
+  std::string satellite;              // satellite name for its known antenna offset (default: the marker name)
   double step = 1.0;
 };
 // Registers the flags on a CLI11 sub-command.
 void addFilterOptions(CLI::App* cmd, FilterFlags& f);
+// The measurement set-up of the run for a file with this content: the flags
+// where given, the recommended (or with --thesis the thesis's) set-up
+// otherwise. Throws Error(kInvalidArgument) for a bad --observable.
+orbit::RdekfMeasurementSetup measurementSetup(const FilterFlags& f, const orbit::ObservationContent& content);
 // Builds and validates the configuration (Error(kInvalidArgument) naming the flag).
-orbit::RdekfConfig buildConfig(const FilterFlags& f);
+orbit::RdekfConfig buildConfig(const FilterFlags& f, const orbit::RdekfMeasurementSetup& setup);
 // A truth-based initial condition (until SPS lands): the truth state at t
 // plus a stated perturbation (3D position dr_m and velocity dv_mps, spread
 // equally over the axes), sigmas max(dr, 1 m) and max(dv, 0.01 m/s), clock
@@ -126,9 +139,5 @@ struct Sgp4State {
 Sgp4State sgp4StateAt(const std::string& tle_path, const Instant& t, std::int64_t catalog = 0,
                       const EarthOrientation& eop = {});
 
-// The carrier-smoothing options of the run (empty when the window is 0).
-std::optional<orbit::CarrierSmoothingConfig> carrierSmoothing(const FilterFlags& f);
-// The default pseudorange sigma of an observable [m] (see cmd_rdekf_inputs.cpp).
-double defaultPseudorangeSigma(orbit::PseudorangeObservable o);
 
 }  // namespace ogns::server::rdekf

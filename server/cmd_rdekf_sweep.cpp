@@ -126,18 +126,22 @@ void runSweep(const SweepOptions& o) {
   if (intervals.empty()) {
     for (const ThesisRow& r : kThesis) intervals.push_back(r.dt_s);
   }
+  // The measurement set-up from the file's header (recommended, or --thesis).
+  const orbit::RdekfMeasurementSetup setup =
+      rdekf::measurementSetup(o.filter, orbit::observationContent(rdekf::readObservationHeader(o.obs)));
+  say("measurements " + setup.describe());
   std::vector<orbit::RdekfConfig> configs;
   for (const std::string& m : o.models) {
     rdekf::FilterFlags f = o.filter;
     f.model = m;
-    configs.push_back(rdekf::buildConfig(f));
+    configs.push_back(rdekf::buildConfig(f, setup));
   }
   std::string eph_text;
   say("reading ephemeris");
   const std::unique_ptr<EphemerisSource> eph = rdekf::loadEphemeris(o.eph, &eph_text);
   say("reading observations " + o.obs);
   const rdekf::Observations obs =
-      rdekf::loadObservations(o.obs, *eph, orbit::parsePseudorangeObservable(o.filter.observable));
+      rdekf::loadObservations(o.obs, *eph, setup.observable);
   if (obs.epochs.empty()) {
     throw Error(ErrorCode::kUnprocessable, "the observation file has no observation epochs",
                 ErrorContext{o.obs, 0, 0, "epochs", ">= 1", "0"});
@@ -176,7 +180,7 @@ void runSweep(const SweepOptions& o) {
                                     orbit::InitialConditionKind::kSpsCarrierPhase);
   }
   const orbit::TruthFunction tf = truth.function();
-  const std::optional<orbit::CarrierSmoothingConfig> smoothing = rdekf::carrierSmoothing(o.filter);
+  const std::optional<orbit::CarrierSmoothingConfig> smoothing = setup.carrierSmoothing();
 
   std::vector<Cell> cells;
   for (std::size_t m = 0; m < configs.size(); ++m) {

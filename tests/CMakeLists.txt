@@ -70,3 +70,12 @@ set_tests_properties(clients.openapi_validator PROPERTIES LABELS "integration" S
 add_test(NAME readme.cli_tour
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/readme/readme_cli_tour.sh" "${PROJECT_SOURCE_DIR}" $<TARGET_FILE:ogns>)
 set_tests_properties(readme.cli_tour PROPERTIES LABELS "integration" TIMEOUT 900)
+# README: the accuracy table's RDEKF commands give its figures with the
+# defaults (issue 19 item 2): the TBJ2 rows in `make test` (~10 s), the
+# best-model rows with `make slow-test`.
+add_test(NAME readme.accuracy
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/readme/readme_accuracy.sh" "${PROJECT_SOURCE_DIR}" $<TARGET_FILE:ogns> fast)
+set_tests_properties(readme.accuracy PROPERTIES LABELS "reference" SKIP_RETURN_CODE 77 TIMEOUT 300)
+add_test(NAME readme.accuracy_slow
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/readme/readme_accuracy.sh" "${PROJECT_SOURCE_DIR}" $<TARGET_FILE:ogns> all)
+set_tests_properties(readme.accuracy_slow PROPERTIES LABELS "slow" SKIP_RETURN_CODE 77 TIMEOUT 1800)

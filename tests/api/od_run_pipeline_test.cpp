@@ -240,6 +240,13 @@ TEST_F(OdRunPipeline, MetricsAgainstTheTruth) {
   EXPECT_GE(rdekf["state_count"].get<int>(), 700);
   EXPECT_LE(rdekf["state_count"].get<int>(), 721);
   EXPECT_LT(rdekf["metrics"]["truth_pos_rmse_m"].get<double>(), 15.0);
+  // The RDEKF run took the recommended measurement set-up (core/orbit/rdekf_recommended.h)
+  // without being told: the stored GRACE-A day has P1 and P2 and its phases, and GRACE-A's
+  // antenna is known.
+  EXPECT_EQ(rdekf["metrics"]["ionosphere_free"].get<double>(), 1.0) << rdekf.dump();
+  EXPECT_DOUBLE_EQ(rdekf["metrics"]["antenna_up_m"].get<double>(), 0.45);
+  EXPECT_DOUBLE_EQ(rdekf["metrics"]["carrier_smoothing_s"].get<double>(), 300.0);
+  EXPECT_DOUBLE_EQ(rdekf["metrics"]["sigma_pseudorange_m"].get<double>(), 2.0);
   EXPECT_LT(sgp4["metrics"]["truth_pos_rmse_m"].get<double>(), 3000.0);
   EXPECT_GT(sgp4["metrics"]["truth_pos_rmse_m"].get<double>(), 1.0);  // SGP4 is not the truth
 }

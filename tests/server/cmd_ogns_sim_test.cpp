@@ -205,18 +205,20 @@ TEST(OgnsSimRef, ExactPredictorOnTheRdekfProductMatchesTheTruthWithinOneSecond) 
   const rdekf::Observations obs =
       rdekf::loadObservations(dir + "graa0800.07o.gz", *eph, orbit::PseudorangeObservable::kIonoFreeP1P2);
   const rdekf::Truth truth_sp3 = rdekf::loadTruth(dir + "GRAA_07_080.sp3.gz");
-  rdekf::FilterFlags f;
-  f.observable = "if-p1p2";
-  f.antenna_up = 0.45;
-  f.smoothing_window = 300.0;
-  const orbit::RdekfConfig config = rdekf::buildConfig(f);
+  // The defaults (core/orbit/rdekf_recommended.h) are "our" set-up on this file.
+  const rdekf::FilterFlags f;
+  const orbit::RdekfMeasurementSetup setup = rdekf::measurementSetup(f, orbit::observationContent(obs.header));
+  ASSERT_EQ(setup.observable, orbit::PseudorangeObservable::kIonoFreeP1P2);
+  ASSERT_DOUBLE_EQ(setup.antenna_up_m, 0.45);
+  ASSERT_DOUBLE_EQ(setup.carrier_smoothing_s, 300.0);
+  const orbit::RdekfConfig config = rdekf::buildConfig(f, setup);
   const Instant start = obs.epochs.front().t;
   const orbit::ArcFrame frame(start, EarthOrientation{});
   const orbit::InitialCondition ic = rdekf::truthInitialCondition(truth_sp3, start, 10.0, 0.1);
   orbit::RdekfRunOptions o;
   o.start = start;
   o.stop = obs.epochs.back().t;
-  o.carrier_smoothing = rdekf::carrierSmoothing(f);
+  o.carrier_smoothing = setup.carrierSmoothing();
   const orbit::RdekfRunResult r = orbit::runRdekf(config, frame, obs.epochs, orbit::MeasurementSchedule::everyEpoch(),
                                                   ic, o);
   std::vector<TimedStateItrf> states;

@@ -15,7 +15,11 @@
 // "Our" measurement set-up (same for both days, tuned on GRACE-A only): the
 // P1/P2 ionosphere-free pseudorange, carrier-smoothed over 300 s while the
 // receiver tracks, GPS antenna 0.45 m above the centre of mass (the shared
-// data README: "roughly half a metre towards zenith").
+// data README: "roughly half a metre towards zenith"). It is the default
+// (the recommended set-up of core/orbit/rdekf_recommended.h for these files,
+// as `ogns rdekf` derives it from the header): the runs below take it from
+// rdekf::measurementSetup with default flags, and the thesis's set-up from
+// the --thesis preset.
 
 #include <gtest/gtest.h>
 
@@ -56,13 +60,14 @@ RdekfRunResult runDay(const DayData& d, const RunSpec& s) {
   rdekf::FilterFlags f;
   f.model = s.model;
   f.stm = s.stm;
-  if (!s.thesis_observable) {
-    f.observable = "if-p1p2";
-    f.antenna_up = 0.45;
-    f.smoothing_window = 300.0;
-  }
-  const orbit::RdekfConfig config = rdekf::buildConfig(f);
+  f.thesis = s.thesis_observable;
   const rdekf::Observations& obs = s.thesis_observable ? d.c1 : d.iono_free;
+  const orbit::RdekfMeasurementSetup setup = rdekf::measurementSetup(f, orbit::observationContent(obs.header));
+  // The observations were read with the observable the defaults pick.
+  EXPECT_EQ(orbit::pseudorangeObservableName(setup.observable), obs.observable);
+  EXPECT_DOUBLE_EQ(setup.antenna_up_m, s.thesis_observable ? 0.0 : 0.45);
+  EXPECT_DOUBLE_EQ(setup.carrier_smoothing_s, s.thesis_observable ? 0.0 : 300.0);
+  const orbit::RdekfConfig config = rdekf::buildConfig(f, setup);
   const Instant start = obs.epochs.front().t;
   const orbit::ArcFrame frame(start, EarthOrientation{});
   // SPS position + carrier-phase velocity of the first epochs (as `ogns rdekf --ic sps-tdcp`).
@@ -74,7 +79,7 @@ RdekfRunResult runDay(const DayData& d, const RunSpec& s) {
   o.start = start;
   o.stop = obs.epochs.back().t;
   o.smooth = s.smooth;
-  o.carrier_smoothing = rdekf::carrierSmoothing(f);
+  o.carrier_smoothing = setup.carrierSmoothing();
   const orbit::MeasurementSchedule schedule =
       s.meas_interval_s > 0.0 ? orbit::MeasurementSchedule::thesisInterval(s.meas_interval_s, start)
                               : orbit::MeasurementSchedule::everyEpoch();
@@ -249,10 +254,11 @@ orbit::RdekfJobConfig oursJobConfig(const std::string& model) {
   f.observable = "if-p1p2";
   f.antenna_up = 0.45;
   f.smoothing_window = 300.0;
+  const orbit::RdekfMeasurementSetup setup = rdekf::measurementSetup(f, orbit::ObservationContent{});
   orbit::RdekfJobConfig c;
-  c.filter = rdekf::buildConfig(f);
-  c.observable = orbit::PseudorangeObservable::kIonoFreeP1P2;
-  c.carrier_smoothing = rdekf::carrierSmoothing(f);
+  c.filter = rdekf::buildConfig(f, setup);
+  c.observable = setup.observable;
+  c.carrier_smoothing = setup.carrierSmoothing();
   c.initial = orbit::InitialConditionKind::kSpsCarrierPhase;
   return c;
 }

@@ -68,13 +68,17 @@ TEST(CmdRdekfOptions, ConfigFromFlags) {
   f.q = 1e-6;
   f.empirical_sigma = 1e-5;
   f.antenna_up = 0.45;
-  const orbit::RdekfConfig c = rdekf::buildConfig(f);
+  orbit::ObservationContent content;  // C1 only, no phases: the flags decide
+  content.c1 = true;
+  const orbit::RdekfMeasurementSetup setup = rdekf::measurementSetup(f, content);
+  EXPECT_EQ(setup.observable, orbit::PseudorangeObservable::kIonoFreeP1P2);
+  const orbit::RdekfConfig c = rdekf::buildConfig(f, setup);
   EXPECT_DOUBLE_EQ(c.noise.accel_psd_m2ps3, 1e-6);
   EXPECT_TRUE(c.empirical.enabled);
   EXPECT_DOUBLE_EQ(c.antenna_up_m, 0.45);
-  EXPECT_DOUBLE_EQ(c.sigma_pseudorange_m, rdekf::defaultPseudorangeSigma(orbit::PseudorangeObservable::kIonoFreeP1P2));
+  EXPECT_DOUBLE_EQ(c.sigma_pseudorange_m, orbit::defaultPseudorangeSigma(orbit::PseudorangeObservable::kIonoFreeP1P2));
   f.estimate_drag = true;  // without +drag in the model
-  EXPECT_THROW(rdekf::buildConfig(f), Error);
+  EXPECT_THROW(rdekf::buildConfig(f, setup), Error);
 }
 
 TEST(CmdRdekfOptions, ScheduleFile) {
