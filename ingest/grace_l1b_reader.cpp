@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "core/gnss/gps_constants.h"
+#include "ingest/grace_l1b_binary.h"
 #include "ingest/rinex_obs_fields.h"
 
 namespace ogns::ingest {
@@ -56,7 +57,7 @@ Instant Gps1bRecord::receiverTime() const {
   return Instant::fromGraceSeconds(0.0) + Duration::fromParts(rcvtime_intg, static_cast<double>(rcvtime_frac) * 1e-6);
 }
 
-L1bHeader readL1bHeader(LineSource& src) {
+L1bHeader readL1bHeader(LineSource& src, bool allow_binary) {
   L1bHeader h;
   std::string_view line;
   if (!src.next(line)) {
@@ -136,7 +137,12 @@ L1bHeader readL1bHeader(LineSource& src) {
       else if (h.file_type == "ipSCA1BF") h.product = L1bProduct::kSca1b;
       else if (h.file_type == "ipMAG1BF") h.product = L1bProduct::kMag1b;
     } else if (startsWith(label, "FILE FORMAT")) {
-      if (value != "1") fail(31, "FILE FORMAT", "binary Level-1B files are not supported", "1 (ASCII)", value);
+      if (allow_binary && value == "0") {
+        h.binary = true;
+      } else if (value != "1") {
+        fail(31, "FILE FORMAT", "binary Level-1B files are not supported", allow_binary ? "0 (binary) or 1 (ASCII)" : "1 (ASCII)",
+             value);
+      }
     } else if (label == "SATELLITE NAME") {
       h.satellite = std::string(value);
     } else if (label == "NUMBER OF DATA RECORDS") {
@@ -393,7 +399,14 @@ Gnv1bFile readGnv1b(std::unique_ptr<LineSource> src) {
   return f;
 }
 
-Gnv1bFile readGnv1b(const std::string& path) { return readGnv1b(TextLineSource::openFile(path)); }
+Gnv1bFile readGnv1b(const std::string& path) {
+  {
+    // The header says whether the body is ASCII or binary.
+    std::unique_ptr<TextLineSource> src = TextLineSource::openFile(path);
+    if (!readL1bHeader(*src, true).binary) return readGnv1b(TextLineSource::openFile(path));
+  }
+  return readGnv1bBinaryFile(path);
+}
 
 std::vector<TimedStateItrf> gnv1bToItrf(const Gnv1bFile& file) {
   std::vector<TimedStateItrf> out;

@@ -50,6 +50,7 @@ struct L1bHeader {
   std::string satellite;          // "GRACE A", "GRACE C" ...
   std::optional<std::int64_t> num_records;  // as declared (may differ from the data: read until EOF)
   int header_lines = 0;
+  bool binary = false;            // classic "FILE FORMAT 0=BINARY 1=ASCII : 0" (ingest/grace_l1b_binary.h)
 };
 
 // One GPS1B record: one PRN on one antenna at one receiver time tag.
@@ -132,6 +133,8 @@ struct Gnv1bFile {
 };
 
 // Reads a whole GNV1B file (a day is 17,280 records at 5 s, 86,400 at 1 Hz).
+// The path version reads the binary Level-1B format too (FILE FORMAT 0,
+// ingest/grace_l1b_binary.h); the LineSource version only ASCII.
 Gnv1bFile readGnv1b(std::unique_ptr<LineSource> src);
 Gnv1bFile readGnv1b(const std::string& path);
 
@@ -142,6 +145,8 @@ Gnv1bFile readGnv1b(const std::string& path);
 std::vector<TimedStateItrf> gnv1bToItrf(const Gnv1bFile& file);
 
 // Reads the header of either style and returns it, leaving `src` at the first data line.
-L1bHeader readL1bHeader(LineSource& src);
+// A classic header declaring FILE FORMAT 0 (binary) is refused with
+// Error(kParse) unless `allow_binary` (then L1bHeader::binary is set).
+L1bHeader readL1bHeader(LineSource& src, bool allow_binary = false);
 
 }  // namespace ogns::ingest
