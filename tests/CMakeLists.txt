@@ -75,7 +75,9 @@ set_tests_properties(readme.cli_tour PROPERTIES LABELS "integration" TIMEOUT 900
 # best-model rows with `make slow-test`.
 add_test(NAME readme.accuracy
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/readme/readme_accuracy.sh" "${PROJECT_SOURCE_DIR}" $<TARGET_FILE:ogns> fast)
-set_tests_properties(readme.accuracy PROPERTIES LABELS "reference" SKIP_RETURN_CODE 77 TIMEOUT 300)
+set_tests_properties(readme.accuracy PROPERTIES LABELS "reference" SKIP_RETURN_CODE 77 TIMEOUT 300
+                     ENVIRONMENT "OGNS_SHARED_DATA=${OGNS_SHARED_DATA_DIR}")
 add_test(NAME readme.accuracy_slow
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/readme/readme_accuracy.sh" "${PROJECT_SOURCE_DIR}" $<TARGET_FILE:ogns> all)
-set_tests_properties(readme.accuracy_slow PROPERTIES LABELS "slow" SKIP_RETURN_CODE 77 TIMEOUT 1800)
+set_tests_properties(readme.accuracy_slow PROPERTIES LABELS "slow" SKIP_RETURN_CODE 77 TIMEOUT 1800
+                     ENVIRONMENT "OGNS_SHARED_DATA=${OGNS_SHARED_DATA_DIR}")
