@@ -77,3 +77,14 @@ set_tests_properties(readme.cli_tour PROPERTIES LABELS "integration" TIMEOUT 900
 add_test(NAME browser.dashboard_e2e
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/browser/run_dashboard_e2e.sh" $<TARGET_FILE:ogns> "${CMAKE_BINARY_DIR}/dashboard")
 set_tests_properties(browser.dashboard_e2e PROPERTIES LABELS "integration" SKIP_RETURN_CODE 77 TIMEOUT 240)
+# README: the accuracy table's RDEKF commands give its figures with the
+# defaults (issue 19 item 2): the TBJ2 rows in `make test` (~10 s), the
+# best-model rows with `make slow-test`.
+add_test(NAME readme.accuracy
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/readme/readme_accuracy.sh" "${PROJECT_SOURCE_DIR}" $<TARGET_FILE:ogns> fast)
+set_tests_properties(readme.accuracy PROPERTIES LABELS "reference" SKIP_RETURN_CODE 77 TIMEOUT 300
+                     ENVIRONMENT "OGNS_SHARED_DATA=${OGNS_SHARED_DATA_DIR}")
+add_test(NAME readme.accuracy_slow
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/readme/readme_accuracy.sh" "${PROJECT_SOURCE_DIR}" $<TARGET_FILE:ogns> all)
+set_tests_properties(readme.accuracy_slow PROPERTIES LABELS "slow" SKIP_RETURN_CODE 77 TIMEOUT 1800
+                     ENVIRONMENT "OGNS_SHARED_DATA=${OGNS_SHARED_DATA_DIR}")
