@@ -15,6 +15,7 @@
 #include "server/command_registry.h"
 #include "server/demo_scenario.h"
 #include "server/http_server.h"
+#include "server/inbox_watcher.h"
 #include "server/job_workers.h"
 #include "server/server_config.h"
 #include "storage/database.h"
@@ -82,6 +83,9 @@ void runServe(const ServeFlags& f, const CLI::App& cmd) {
                    demo.reason, (dir / "token").string());
     }
   }
+  // Watched inboxes (server/inbox_watcher.h): refused here, before anything
+  // listens, when a directory is missing or unreadable.
+  InboxWatcher inbox(*service.context().db, c.inboxes, &service.context().metrics);
   JobWorkers workers(service.context(), registry, c.job_workers);
   c.http.upload_dir = c.upload_dir;  // uploads (POST /v1/files) are spooled there
   c.http.upload_limit = c.upload_limit_bytes;
@@ -95,7 +99,9 @@ void runServe(const ServeFlags& f, const CLI::App& cmd) {
     std::fflush(stdout);
   }
   workers.start();
+  inbox.start();
   server.run(true);
+  inbox.stop();
   spdlog::info("waiting for running jobs to finish");
   workers.stop();
 }

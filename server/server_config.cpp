@@ -58,6 +58,12 @@ void applyConfigJson(ServerConfig& c, const Json& j, const std::string& source) 
         else if (r.key() == "lookback_days") c.reprocess.lookback_days = get<int>(r.value(), "reprocess.lookback_days", source);
         else bad(source, "reprocess." + r.key(), "unknown key");
       }
+    } else if (k == "sources") {
+      c.sources = api::parseSourcesJson(v, source);
+    } else if (k == "inboxes") {
+      c.inboxes = api::parseInboxesJson(v, source);
+    } else if (k == "spool_dir") {
+      c.spool_dir = get<std::string>(v, k, source);
     } else {
       bad(source, k, "unknown key (see deploy/ogns.example.jsonc for every option)");
     }
@@ -98,7 +104,13 @@ void applyEnvironment(ServerConfig& c) {
 }
 
 Json toJson(const ServerConfig& c) {
-  return {{"listen", c.http.address},
+  Json sources = Json::array(), inboxes = Json::array();
+  for (const auto& s : c.sources) sources.push_back(api::toJson(s));
+  for (const auto& i : c.inboxes) inboxes.push_back(api::toJson(i));
+  return {{"sources", sources},
+          {"inboxes", inboxes},
+          {"spool_dir", c.spool_dir},
+          {"listen", c.http.address},
           {"port", c.http.port},
           {"threads", c.http.threads},
           {"database", c.db_path},

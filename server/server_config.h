@@ -8,6 +8,7 @@
 
 #include <string>
 
+#include "api/source_config.h"
 #include "server/http_server.h"
 
 namespace ogns::server {
@@ -26,6 +27,12 @@ struct ServerConfig {
   std::string upload_dir = "var/uploads";
   std::size_t upload_limit_bytes = 512ull << 20;  // 512 MiB
   ReprocessConfig reprocess;
+  // Automatic ingest (issue 20; api/source_config.h): scheduled downloads and
+  // watched inbox directories. Checked again at start (server/source_runner.h,
+  // server/inbox_watcher.h: readable inboxes, credentials present).
+  std::vector<api::SourceConfig> sources;
+  std::vector<api::InboxConfig> inboxes;
+  std::string spool_dir = "var/spool";  // downloads land here before ingest (removed after)
 };
 
 // Applies a JSON config object (unknown keys are errors naming the key).

@@ -565,6 +565,38 @@ CREATE TABLE attitude_states (
   PRIMARY KEY (run_id, t_gps)
 ) STRICT, WITHOUT ROWID;
 )sql"},
+      // Scheduled sources (issue 20): one row per fetch of one URL by the
+      // daemon's source runner (server/source_runner.h), whatever its end:
+      // the file ingested (file_id: the input_files row, whose received_by is
+      // 'source:NAME'), already held (same SHA-256), not modified (HTTP 304
+      // to a conditional GET), or failed with its error. The validators
+      // (etag, last_modified) of the newest good fetch of a URL make the next
+      // request conditional. URLs never carry credentials (they are sent as
+      // headers, read from files or the environment at fetch time).
+      {11, "source_fetches",
+       R"sql(
+CREATE TABLE source_fetches (
+  id             INTEGER PRIMARY KEY,
+  source         TEXT NOT NULL,          -- the configured source name
+  url            TEXT NOT NULL,          -- the expanded URL template
+  started_at     TEXT NOT NULL,          -- ISO 8601 UTC
+  finished_at    TEXT NOT NULL,
+  attempts       INTEGER NOT NULL CHECK (attempts >= 1),  -- HTTP requests made (retries included)
+  http_status    INTEGER,                -- of the last attempt; NULL: no HTTP response (timeout, refused)
+  bytes          INTEGER NOT NULL DEFAULT 0 CHECK (bytes >= 0),  -- body bytes received
+  sha256         BLOB CHECK (sha256 IS NULL OR length(sha256) = 32),  -- of the body
+  outcome        TEXT NOT NULL CHECK (outcome IN ('ingested', 'already_ingested', 'not_modified', 'failed')),
+  error          TEXT,
+  etag           TEXT,
+  last_modified  TEXT,
+  file_id        INTEGER REFERENCES input_files(id) ON DELETE SET NULL,
+  CHECK ((outcome = 'failed') = (error IS NOT NULL)),
+  CHECK (outcome NOT IN ('ingested', 'already_ingested') OR sha256 IS NOT NULL)
+) STRICT;
+CREATE INDEX source_fetches_by_source ON source_fetches(source, id);
+CREATE INDEX source_fetches_by_url ON source_fetches(url, id);
+CREATE INDEX source_fetches_by_file ON source_fetches(file_id) WHERE file_id IS NOT NULL;
+)sql"},
   };
   return kMigrations;
 }
