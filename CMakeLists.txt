@@ -37,6 +37,8 @@ find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(OpenSSL REQUIRED)
+# libcurl (OpenSSL flavour): the HTTP(S) client of scheduled sources (server/source_http_client.h).
+find_package(CURL REQUIRED)
 
 add_library(ogns_geographiclib INTERFACE)
 target_include_directories(ogns_geographiclib SYSTEM INTERFACE ${GeographicLib_INCLUDE_DIRS})

@@ -173,6 +173,52 @@ ReprocessRequest reprocessRequestFromJobParams(const Json& p) {
   return r;
 }
 
+namespace {
+
+// Which inputs the window lacks (issue 20: the automatic sources feed these):
+// broadcast navigation covering it, EOP rows spanning it, and for each
+// satellite with a NORAD id an element set from the week before its end.
+// The reprocessing still runs; the result says what it did without.
+Json missingInputs(storage::Database& db, const ReprocessRequest& r, const std::vector<storage::SatelliteRecord>& sats) {
+  const double t0 = r.start.gpsSeconds(), t1 = r.stop.gpsSeconds();
+  Json missing = Json::array();
+  {
+    storage::Statement q = db.prepare(
+        "SELECT count(*) FROM input_files WHERE status = 'ingested' AND format = 'rinex_nav' "
+        "AND first_time_gps < ?2 AND last_time_gps >= ?1");
+    q.bind(1, t0).bind(2, t1);
+    q.step();
+    if (q.int64(0) == 0) {
+      missing.push_back({{"input", "broadcast_navigation"},
+                         {"detail", "no RINEX navigation file covers the window (e.g. IGS BRDC: a source in the configuration)"}});
+    }
+  }
+  {
+    // GPS time 0 = MJD 44244 (1980-01-06); a day's resolution is all EOP rows have.
+    const double m0 = std::floor(44244.0 + t0 / 86400.0), m1 = std::floor(44244.0 + t1 / 86400.0);
+    storage::Statement q = db.prepare("SELECT coalesce(min(mjd_utc) <= ?1 AND max(mjd_utc) >= ?2, 0) FROM eop_rows");
+    q.bind(1, m0).bind(2, m1);
+    q.step();
+    if (q.int64(0) == 0) {
+      missing.push_back({{"input", "eop"}, {"detail", "no IERS EOP rows span the window (finals2000A: a source in the configuration)"}});
+    }
+  }
+  for (const auto& sat : sats) {
+    if (!sat.norad_id) continue;
+    storage::Statement q = db.prepare("SELECT count(*) FROM element_sets WHERE norad_id = ? AND epoch_gps BETWEEN ? AND ?");
+    q.bind(1, *sat.norad_id).bind(2, t1 - 7.0 * 86400.0).bind(3, t1);
+    q.step();
+    if (q.int64(0) == 0) {
+      missing.push_back({{"input", "element_sets"},
+                         {"satellite_id", sat.id},
+                         {"detail", sat.name + ": no element set (TLE/OMM) from the week before the window's end"}});
+    }
+  }
+  return missing;
+}
+
+}  // namespace
+
 Json runReprocess(storage::Database& db, const ReprocessRequest& r, JobContext& ctx) {
   if (r.method != "sps" && r.method != "rdekf") {
     throw Error(ErrorCode::kInvalidArgument, "reprocessing runs sps or rdekf", {.field = "method", .got = r.method});
@@ -235,6 +281,7 @@ Json runReprocess(storage::Database& db, const ReprocessRequest& r, JobContext& 
   }
   out["runs"] = runs;
   out["failed"] = failed;
+  out["missing_inputs"] = missingInputs(db, r, sats);
   ctx.progress(1.0, "done: " + std::to_string(runs) + " run(s), " + std::to_string(failed) + " failed");
   return out;
 }

@@ -53,7 +53,9 @@ ReprocessRequest reprocessRequestFromJobParams(const nlohmann::json& params);
 
 // Runs the reprocessing; progress and cancellation through ctx. Returns
 // {"window": {...}, "satellites": [{satellite_id, name, run_id, status,
-// metrics, tle: {...} | null, error: "..." | null}], "runs", "failed"}.
+// metrics, tle: {...} | null, error: "..." | null}], "runs", "failed",
+// "missing_inputs": [{input: broadcast_navigation | eop | element_sets,
+// detail, satellite_id?}]} — what the window lacked (issue 20).
 nlohmann::json runReprocess(storage::Database& db, const ReprocessRequest& request, JobContext& ctx);
 
 // The "reprocess" job executor (its own connection, like executeOdRunJob).

@@ -37,6 +37,7 @@ void addSystemRoutes(Router& r, ServiceContext& ctx) {
     ctx.db->with([&](storage::Database& db) {
       storage::Statement q = db.prepare("SELECT status, count(*) FROM jobs GROUP BY status ORDER BY status");
       while (q.step()) extra += "ogns_jobs{status=\"" + q.text(0) + "\"} " + std::to_string(q.int64(1)) + "\n";
+      extra += sourceMetricsText(db, ctx.sources);  // per scheduled source (api/source_config.h)
     });
     // The GET response cache (api/response_cache.h).
     const ResponseCache::Stats cs = ctx.cache.stats();

@@ -12,6 +12,7 @@
 #include "api/metrics.h"
 #include "api/response_cache.h"
 #include "api/router.h"
+#include "api/source_config.h"
 #include "storage/database.h"
 
 namespace ogns::api {
@@ -44,6 +45,7 @@ struct ServiceContext {
   std::chrono::system_clock::time_point started_at;
   Metrics metrics;
   ResponseCache cache;  // cacheable GETs (flybys, schedules)
+  std::vector<SourceConfig> sources{};  // scheduled sources (GET /v1/sources), set by the server at start
 };
 
 class Service {
@@ -75,5 +77,6 @@ void addFlybyRoutes(Router& r, ServiceContext& ctx);
 void addScheduleRoutes(Router& r, ServiceContext& ctx);
 void addAttitudeRunRoutes(Router& r, ServiceContext& ctx);   // /v1/attitude-runs
 void addReprocessingRoutes(Router& r, ServiceContext& ctx);  // /v1/reprocessing
+void addSourceRoutes(Router& r, ServiceContext& ctx);        // /v1/sources (automatic ingest)
 
 }  // namespace ogns::api

@@ -107,10 +107,11 @@ SourceAuth parseAuth(const Json& j, const std::string& file, const std::string& 
     else if (it.key() == "password_env") a.password_env = get<std::string>(it.value(), k, file);
     else if (it.key() == "token_file") a.token_file = get<std::string>(it.value(), k, file);
     else if (it.key() == "token_env") a.token_env = get<std::string>(it.value(), k, file);
+    else if (it.key() == "send_to_redirects") a.send_to_redirects = get<bool>(it.value(), k, file);
     else if (it.key() == "password" || it.key() == "token") {
       bad(file, k, "secrets are not written in the configuration: use " + it.key() + "_file or " + it.key() + "_env");
     } else {
-      bad(file, k, "unknown key (username, password_file, password_env, token_file, token_env)");
+      bad(file, k, "unknown key (username, password_file, password_env, token_file, token_env, send_to_redirects)");
     }
   }
   if (a.username && !a.password_file && !a.password_env) bad(file, key, "username needs password_file or password_env");
@@ -296,6 +297,7 @@ Json toJson(const SourceConfig& s) {
     if (s.auth.password_env) a["password_env"] = *s.auth.password_env;
     if (s.auth.token_file) a["token_file"] = *s.auth.token_file;
     if (s.auth.token_env) a["token_env"] = *s.auth.token_env;
+    if (s.auth.send_to_redirects) a["send_to_redirects"] = true;
     j["auth"] = a;
   }
   return j;

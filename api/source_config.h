@@ -33,6 +33,7 @@ struct SourceAuth {
   std::optional<std::string> username;           // HTTP basic: user name (not secret)
   std::optional<std::string> password_file, password_env;  // HTTP basic: where the password is
   std::optional<std::string> token_file, token_env;        // bearer token (Authorization: Bearer)
+  bool send_to_redirects = false;  // also to a redirect's host (NASA Earthdata login of CDDIS); default: the URL's host only
   bool any() const { return username || token_file || token_env; }
 };
 

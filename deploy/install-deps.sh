@@ -21,6 +21,8 @@ pkgs=(
   libsqlite3-dev sqlite3
   # server / api
   libboost-dev nlohmann-json3-dev libspdlog-dev libfmt-dev libcli11-dev libssl-dev
+  # server: HTTP(S) client of scheduled sources (issue 20)
+  libcurl4-openssl-dev
   # tests and benchmarks
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   # reference peers used by tests and benchmarks (read in place, never copied)

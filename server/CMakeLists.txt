@@ -6,7 +6,7 @@ list(FILTER ogns_server_srcs EXCLUDE REGEX ".*/main\\.cpp$")
 # translation units (command_registry.h), which a static archive would drop.
 add_library(ogns_server OBJECT ${ogns_server_srcs})
 target_include_directories(ogns_server PUBLIC "${PROJECT_SOURCE_DIR}" "${CMAKE_BINARY_DIR}/generated")
-target_link_libraries(ogns_server PUBLIC ogns_api Boost::headers spdlog::spdlog CLI11::CLI11 Threads::Threads
+target_link_libraries(ogns_server PUBLIC ogns_api Boost::headers spdlog::spdlog CLI11::CLI11 Threads::Threads CURL::libcurl
                       PRIVATE ogns_warnings)
 target_compile_definitions(ogns_server PUBLIC BOOST_ASIO_NO_DEPRECATED)
 

@@ -16,6 +16,7 @@
 #include "server/demo_scenario.h"
 #include "server/http_server.h"
 #include "server/inbox_watcher.h"
+#include "server/source_runner.h"
 #include "server/job_workers.h"
 #include "server/server_config.h"
 #include "storage/database.h"
@@ -83,10 +84,16 @@ void runServe(const ServeFlags& f, const CLI::App& cmd) {
                    demo.reason, (dir / "token").string());
     }
   }
-  // Watched inboxes (server/inbox_watcher.h): refused here, before anything
-  // listens, when a directory is missing or unreadable.
+  // Automatic ingest (issue 20). Refused here, before anything listens:
+  // an inbox missing or unreadable, a credential file or variable absent.
+  const std::string spool = !c.spool_dir.empty() ? c.spool_dir
+                            : (std::filesystem::path(c.db_path == ":memory:" ? "var/x" : c.db_path).parent_path() / "spool").string();
+  SourceRunner sources(c.sources, spool);  // outlives the workers that run its jobs
+  sources.registerJob(registry);
+  service.context().sources = c.sources;
   InboxWatcher inbox(*service.context().db, c.inboxes, &service.context().metrics);
   JobWorkers workers(service.context(), registry, c.job_workers);
+  SourceScheduler scheduler(service.context(), sources);
   c.http.upload_dir = c.upload_dir;  // uploads (POST /v1/files) are spooled there
   c.http.upload_limit = c.upload_limit_bytes;
   HttpServer server(c.http, service);
@@ -100,7 +107,12 @@ void runServe(const ServeFlags& f, const CLI::App& cmd) {
   }
   workers.start();
   inbox.start();
+  scheduler.start();
+  if (!c.sources.empty() && c.job_workers == 0) {
+    spdlog::warn("{} source(s) configured but job_workers is 0: their runs are queued and never executed", c.sources.size());
+  }
   server.run(true);
+  scheduler.stop();
   inbox.stop();
   spdlog::info("waiting for running jobs to finish");
   workers.stop();

@@ -32,7 +32,7 @@ struct ServerConfig {
   // server/inbox_watcher.h: readable inboxes, credentials present).
   std::vector<api::SourceConfig> sources;
   std::vector<api::InboxConfig> inboxes;
-  std::string spool_dir = "var/spool";  // downloads land here before ingest (removed after)
+  std::string spool_dir;  // downloads land here before ingest (removed after); empty: <database dir>/spool
 };
 
 // Applies a JSON config object (unknown keys are errors naming the key).
