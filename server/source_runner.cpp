@@ -68,7 +68,8 @@ std::optional<std::string> secret(const std::optional<std::string>& file, const 
 
 bool isGzipUrlOrMagic(const std::string& url, const std::string& path) {
   const std::string p = url.substr(0, url.find('?'));
-  if (p.size() > 3 && (p.compare(p.size() - 3, 3, ".gz") == 0 || p.compare(p.size() - 2, 2, ".Z") == 0)) return true;
+  // (.Z is Unix compress, not gzip: the pipeline says it cannot read it.)
+  if (p.size() > 3 && p.compare(p.size() - 3, 3, ".gz") == 0) return true;
   std::ifstream in(path, std::ios::binary);
   unsigned char m[2] = {0, 0};
   in.read(reinterpret_cast<char*>(m), 2);
