@@ -24,6 +24,7 @@ Service::Service(ServiceConfig config, storage::Database db, std::chrono::system
   addAttitudeRunRoutes(router_, *ctx_);
   addReprocessingRoutes(router_, *ctx_);
   addDashboardRoutes(router_, *ctx_);
+  addSourceRoutes(router_, *ctx_);
 }
 
 namespace {

@@ -8,6 +8,7 @@
 
 #include <string>
 
+#include "api/source_config.h"
 #include "server/http_server.h"
 
 namespace ogns::server {
@@ -30,6 +31,12 @@ struct ServerConfig {
   // install rule); "off" = do not serve the dashboard.
   std::string web_dir;
   ReprocessConfig reprocess;
+  // Automatic ingest (issue 20; api/source_config.h): scheduled downloads and
+  // watched inbox directories. Checked again at start (server/source_runner.h,
+  // server/inbox_watcher.h: readable inboxes, credentials present).
+  std::vector<api::SourceConfig> sources;
+  std::vector<api::InboxConfig> inboxes;
+  std::string spool_dir;  // downloads land here before ingest (removed after); empty: <database dir>/spool
 };
 
 // Applies a JSON config object (unknown keys are errors naming the key).
