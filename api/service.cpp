@@ -22,6 +22,7 @@ Service::Service(ServiceConfig config, storage::Database db, std::chrono::system
   addScheduleRoutes(router_, *ctx_);
   addAttitudeRunRoutes(router_, *ctx_);
   addReprocessingRoutes(router_, *ctx_);
+  addAdcsRoutes(router_, *ctx_);
 }
 
 namespace {

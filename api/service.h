@@ -75,5 +75,6 @@ void addFlybyRoutes(Router& r, ServiceContext& ctx);
 void addScheduleRoutes(Router& r, ServiceContext& ctx);
 void addAttitudeRunRoutes(Router& r, ServiceContext& ctx);   // /v1/attitude-runs
 void addReprocessingRoutes(Router& r, ServiceContext& ctx);  // /v1/reprocessing
+void addAdcsRoutes(Router& r, ServiceContext& ctx);          // /v1/adcs-sim-runs, /v1/rwa-fits
 
 }  // namespace ogns::api

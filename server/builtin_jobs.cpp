@@ -6,10 +6,12 @@
 //            api/od_run_service.h executeOdRunJob -> runOdRun
 //   attitude_run  an attitude determination run queued by POST /v1/attitude-runs:
 //            api/attitude_run_service.h executeAttitudeRunJob -> runAttitudeRun
+//   adcs_sim / rwa_fit  POST /v1/adcs-sim-runs, /v1/rwa-fits: api/adcs_jobs.h (result = the CLI summary)
 //   reprocess  nightly batch reprocessing (ogns reprocess --enqueue,
 //            POST /v1/reprocessing/run): api/reprocess_service.h
 
 #include "api/job_runner.h"
+#include "api/adcs_jobs.h"
 #include "api/attitude_run_service.h"
 #include "api/od_run_service.h"
 #include "api/reprocess_service.h"
@@ -20,6 +22,8 @@ void registerBuiltinJobs(api::JobRegistry& registry) {
   registry.add("od_run", &api::executeOdRunJob);
   registry.add("attitude_run", &api::executeAttitudeRunJob);
   registry.add("reprocess", &api::executeReprocessJob);
+  registry.add("adcs_sim", &api::executeAdcsSimJob);
+  registry.add("rwa_fit", &api::executeRwaFitJob);
 }
 
 }  // namespace ogns::server
