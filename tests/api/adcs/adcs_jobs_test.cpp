@@ -1,0 +1,150 @@
+// POST /v1/adcs-sim-runs and POST /v1/rwa-fits through the service handlers:
+// a short scenario run end to end as a job (result = the CLI's summary, read
+// back through GET /v1/jobs/{id}), a bad scenario -> 400 naming the field, a
+// viewer refused (403), and a wheel fit from inline step records whose result
+// names each input's SHA-256 and recovers the simulated parameters.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <random>
+#include <sstream>
+
+#include "api/adcs_jobs.h"
+#include "api/service.h"
+#include "core/adcs/reaction_wheel.h"
+#include "storage/job_store.h"
+#include "storage/sha256.h"
+#include "storage/token_store.h"
+#include "tests/support/test_data.h"
+
+namespace ogns::api {
+namespace {
+
+using Json = nlohmann::json;
+
+class AdcsJobs : public ::testing::Test {
+ protected:
+  AdcsJobs() : svc_({":memory:"}, storage::Database::open(":memory:"), std::chrono::system_clock::now()) {
+    svc_.context().db->with([&](storage::Database& db) {
+      storage::TokenStore t(db);
+      viewer_ = t.create("viewer", storage::Role::kViewer).secret;
+      operator_ = t.create("ops", storage::Role::kOperator).secret;
+    });
+    registry_.add("adcs_sim", &executeAdcsSimJob);
+    registry_.add("rwa_fit", &executeRwaFitJob);
+  }
+  Response call(const std::string& method, const std::string& path, const std::string& body, const std::string& token) {
+    Request r;
+    r.method = method;
+    r.path = path;
+    r.body = body;
+    if (!body.empty()) r.headers["content-type"] = "application/json";
+    r.headers["authorization"] = "Bearer " + token;
+    return svc_.handle(r);
+  }
+  // Runs every queued job like a server worker, then returns job `id` as GET /v1/jobs/{id} shows it.
+  Json runAndGet(std::int64_t id) {
+    for (;;) {
+      auto job = svc_.context().db->with([](storage::Database& db) { return storage::JobStore(db).claimNext(); });
+      if (!job) break;
+      runClaimedJob(svc_.context(), registry_, *job);
+    }
+    const Response r = call("GET", "/v1/jobs/" + std::to_string(id), {}, viewer_);
+    EXPECT_EQ(r.status, 200) << r.body;
+    return Json::parse(r.body);
+  }
+  Service svc_;
+  JobRegistry registry_;
+  std::string viewer_, operator_;
+};
+
+// 0.1 orbit of B-dot detumbling at a 2 s period: ~0.1 s of CPU.
+const char* kScenario = R"({
+  "duration_orbits": 0.1, "control_period_s": 2,
+  "spacecraft": {"inertia_kgm2": [1.62e-3, 1.76e-3, 1.84e-3]},
+  "initial": {"rate_degps": [10, -10, 5]},
+  "controller": {"mode": "detumble"}
+})";
+
+TEST_F(AdcsJobs, SimulationRunsAsAJobWithItsSummaryStored) {
+  OGNS_REQUIRE_SHARED("igrf/igrf14coeffs.txt");
+  ::setenv("OGNS_IGRF_COEFFS", test::sharedData("igrf/igrf14coeffs.txt").c_str(), 1);
+  const Response r = call("POST", "/v1/adcs-sim-runs", kScenario, operator_);
+  ASSERT_EQ(r.status, 202) << r.body;
+  const std::int64_t id = Json::parse(r.body).at("job").at("id").get<std::int64_t>();
+  const Json j = runAndGet(id);
+  ASSERT_EQ(j.at("status"), "succeeded") << j.dump();
+  const Json& s = j.at("result");
+  EXPECT_EQ(j.at("kind"), "adcs_sim");
+  EXPECT_NE(s.at("estimator").get<std::string>().find("truth"), std::string::npos) << s.dump();
+  // One sample per 2 s control period over 0.1 orbit.
+  EXPECT_NEAR(s.at("samples").get<double>(), 0.1 * s.at("orbit").at("orbital_period_s").get<double>() / 2.0, 3.0);
+  EXPECT_GT(s.at("total_energy_J").get<double>(), 0.0);
+  EXPECT_LT(s.at("final_rate_BO_degps").get<double>(), 16.0);  // |w| started at 15 deg/s (+ orbit rate)
+  for (const char* k : {"mean_power_mW", "peak_power_mW", "detumble_time_s", "within_10deg_after_first_orbit"})
+    EXPECT_TRUE(s.contains(k)) << k;
+}
+
+TEST_F(AdcsJobs, BadScenarioIs400NamingTheFieldAndViewerIsRefused) {
+  Json bad = Json::parse(kScenario);
+  bad["control_period_s"] = 20;
+  Response r = call("POST", "/v1/adcs-sim-runs", bad.dump(), operator_);
+  EXPECT_EQ(r.status, 400) << r.body;
+  EXPECT_NE(r.body.find("control_period_s"), std::string::npos) << r.body;
+  EXPECT_NE(r.body.find("(0, 10]"), std::string::npos) << r.body;
+  bad = Json::parse(kScenario);
+  bad["controller"]["gain"] = 1;
+  r = call("POST", "/v1/adcs-sim-runs", bad.dump(), operator_);
+  EXPECT_EQ(r.status, 400) << r.body;
+  EXPECT_NE(r.body.find("controller.gain"), std::string::npos) << r.body;
+  r = call("POST", "/v1/adcs-sim-runs", kScenario, viewer_);
+  EXPECT_EQ(r.status, 403) << r.body;
+  r = call("POST", "/v1/rwa-fits", Json{{"records", Json::array({{{"csv", "t,x\n"}}})}}.dump(), viewer_);
+  EXPECT_EQ(r.status, 403) << r.body;
+  // A bad record: 422 (parse_error, as for uploads) naming the record and the missing column.
+  r = call("POST", "/v1/rwa-fits", Json{{"records", Json::array({{{"name", "w1"}, {"csv", "time_s,current_A\n0,1\n"}}})}}.dump(), operator_);
+  EXPECT_EQ(r.status, 422) << r.body;
+  EXPECT_NE(r.body.find("\"file\":\"w1\""), std::string::npos) << r.body;
+  EXPECT_NE(r.body.find("speed_radps|speed_rpm"), std::string::npos) << r.body;
+  // No jobs were queued by refused requests.
+  const auto n = svc_.context().db->with([](storage::Database& db) { return storage::JobStore(db).list({0, 100}).items.size(); });
+  EXPECT_EQ(n, 0u);
+}
+
+std::string stepCsv(const adcs::WheelParameters& p, double step_mA, unsigned seed) {
+  std::vector<double> u(801, step_mA * 1e-3);
+  for (std::size_t k = 0; k < 50; ++k) u[k] = 0.0;
+  const auto y = adcs::simulateWheelDiscrete(p, u, 0.01);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, 0.1);
+  std::ostringstream f;
+  f << "time_s,current_A,speed_radps\n";
+  for (std::size_t k = 0; k < u.size(); ++k) f << 0.01 * static_cast<double>(k) << "," << u[k] << "," << y[k] + n(rng) << "\n";
+  return f.str();
+}
+
+// Tolerance: 2 % on K_tau, b (issue 15's rwa-fit criterion), J given.
+TEST_F(AdcsJobs, WheelFitRunsAsAJobWithProvenanceAndTrend) {
+  const adcs::WheelParameters p = adcs::lorisWheelTable7();
+  const std::string a = stepCsv(p, 500, 1), b = stepCsv(p, -400, 2);
+  const Json body{{"records", Json::array({{{"name", "week1.csv"}, {"csv", a}}, {{"name", "week2.csv"}, {"csv", b}}})},
+                  {"inertia_kgm2", p.inertia_kgm2}};
+  const Response r = call("POST", "/v1/rwa-fits", body.dump(), operator_);
+  ASSERT_EQ(r.status, 202) << r.body;
+  const Json j = runAndGet(Json::parse(r.body).at("job").at("id").get<std::int64_t>());
+  ASSERT_EQ(j.at("status"), "succeeded") << j.dump().substr(0, 2000);
+  const Json& res = j.at("result");
+  EXPECT_NEAR(res.at("joint_fit").at("torque_constant_NmpA").get<double>(), p.torque_constant_NmpA, 0.02 * p.torque_constant_NmpA);
+  EXPECT_NEAR(res.at("joint_fit").at("viscous_Nms").get<double>(), p.viscous_Nms, 0.02 * p.viscous_Nms);
+  EXPECT_GT(res.at("joint_fit").at("percent_fit").get<double>(), 90.0);
+  ASSERT_EQ(res.at("records").size(), 2u);
+  EXPECT_TRUE(res.at("records")[0].contains("fit")) << res.dump();  // each record fitted alone
+  EXPECT_TRUE(res.contains("friction_trend")) << res.dump();
+  ASSERT_EQ(res.at("inputs").size(), 2u);
+  EXPECT_EQ(res.at("inputs")[0].at("name"), "week1.csv");
+  EXPECT_EQ(res.at("inputs")[1].at("sha256"), storage::toHex(storage::sha256Of(b)));
+}
+
+}  // namespace
+}  // namespace ogns::api
