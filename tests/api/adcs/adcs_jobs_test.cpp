@@ -107,6 +107,10 @@ TEST_F(AdcsJobs, BadScenarioIs400NamingTheFieldAndViewerIsRefused) {
   EXPECT_EQ(r.status, 422) << r.body;
   EXPECT_NE(r.body.find("\"file\":\"w1\""), std::string::npos) << r.body;
   EXPECT_NE(r.body.find("speed_radps|speed_rpm"), std::string::npos) << r.body;
+  // The OpenAPI document (generated from the routes) lists both, operator-only.
+  const Json oa = Json::parse(call("GET", "/v1/openapi.json", {}, viewer_).body);
+  EXPECT_TRUE(oa.at("paths").contains("/v1/adcs-sim-runs")) << oa.at("paths").dump().substr(0, 300);
+  EXPECT_TRUE(oa.at("paths").at("/v1/rwa-fits").contains("post"));
   // No jobs were queued by refused requests.
   const auto n = svc_.context().db->with([](storage::Database& db) { return storage::JobStore(db).list({0, 100}).items.size(); });
   EXPECT_EQ(n, 0u);
