@@ -24,6 +24,7 @@
 #include "ingest/tle.h"
 #include "ingest/truth_csv_reader.h"
 #include "ingest/attitude_telemetry_csv.h"
+#include "ingest/rwa_step_csv.h"
 #include "ingest/ccsds_aem.h"
 #include "api/omm_json.h"
 #include "storage/element_set_store.h"
@@ -558,6 +559,16 @@ void loadAem(Context& cx, Loaded& out) {
   out.count("segments", static_cast<std::int64_t>(a.segments.size()));
 }
 
+// Reaction-wheel step records: validated in full, stored as the archived raw
+// file with its sample count (no satellite, no absolute time); POST
+// /v1/rwa-fits parses them again from the archive.
+void loadRwaStep(Context& cx, Loaded& out) {
+  const ingest::RwaStepRecord r = ingest::readRwaStepCsvFile(cx.path);
+  cx.begin(std::nullopt);
+  out.records += static_cast<std::int64_t>(r.rec.current_A.size());
+  out.count("samples", static_cast<std::int64_t>(r.rec.current_A.size()));
+}
+
 void load(Context& cx, const ingest::DetectedFormat& fmt, Loaded& out) {
   switch (fmt.format) {
     case ingest::FileFormat::kRinexObs:
@@ -580,6 +591,7 @@ void load(Context& cx, const ingest::DetectedFormat& fmt, Loaded& out) {
     case ingest::FileFormat::kIersC04: return loadEop(cx, fmt.format, out);
     case ingest::FileFormat::kAttitudeTelemetryCsv: return loadAttitudeTelemetry(cx, out);
     case ingest::FileFormat::kAem: return loadAem(cx, out);
+    case ingest::FileFormat::kRwaStepCsv: return loadRwaStep(cx, out);
   }
   throw Error(ErrorCode::kInternal, "unhandled file format");
 }

@@ -12,6 +12,7 @@
 #include "api/json_io.h"
 #include "api/service.h"
 #include "core/error.h"
+#include "ingest/common/line_source.h"
 #include "storage/file_store.h"
 #include "storage/job_store.h"
 #include "storage/sha256.h"
@@ -37,12 +38,20 @@ const Json kRwaFitSchema = {
       {"w_delta_radps", {{"type", "number"}, {"description", "w_delta of Eq. 5.14 [rad/s] (default 8)"}}},
       {"each", {{"type", "boolean"}, {"description", "fit each record alone and report the friction trend (default: true with >= 2 records)"}}}}}};
 
-std::string archiveText(storage::Database& db, std::int64_t file_id) {
+// The uploaded text again from the (gzip) archive, one '\n' per line.
+std::string archiveText(storage::Database& db, std::int64_t file_id, const std::string& name) {
   std::string bytes;
   storage::FileStore(db).readArchive(file_id, [&](const unsigned char* p, std::size_t n) {
     bytes.append(reinterpret_cast<const char*>(p), n);
   });
-  return bytes;
+  auto src = ingest::TextLineSource::fromMemory(name, bytes);
+  std::string text;
+  std::string_view l;
+  while (src->next(l)) {
+    text.append(l);
+    text += '\n';
+  }
+  return text;
 }
 
 double optNumber(const Json& b, const char* f, double def, double lo, double hi) {
@@ -77,7 +86,7 @@ Json rwaFitJobParams(storage::Database& db, const Json& body) {
       if (rec->status != storage::FileStatus::kIngested || rec->format.value_or("") != kRwaFormat)
         throw Error(ErrorCode::kUnprocessable, "file " + std::to_string(id) + " is not an ingested " + kRwaFormat + " file",
                     {.field = field, .expected = kRwaFormat, .got = rec->format.value_or("(failed file)")});
-      recs.push_back({{"name", rec->original_name}, {"file_id", id}, {"sha256", storage::toHex(rec->sha256)}, {"csv", archiveText(db, id)}});
+      recs.push_back({{"name", rec->original_name}, {"file_id", id}, {"sha256", storage::toHex(rec->sha256)}, {"csv", archiveText(db, id, rec->original_name)}});
     }
   }
   if (body.contains("records")) {

@@ -251,6 +251,27 @@ DetectedFormat detect(LineSource& src, bool gzip) {
     }
     break;
   }
+  // Reaction-wheel step record: the first line that is not a '#' comment is a
+  // header with time_s, current_A|current_mA and speed_radps|speed_rpm cells.
+  for (const std::string& s : lines) {
+    if (s.empty() || s[0] == '#' || trim(s).empty()) continue;
+    bool t = false, i = false, w = false;
+    std::size_t a = 0;
+    while (a <= s.size()) {
+      const std::size_t b = std::min(s.find(',', a), s.size());
+      const std::string_view c = trim(std::string_view(s).substr(a, b - a));
+      t = t || c == "time_s";
+      i = i || c == "current_A" || c == "current_mA";
+      w = w || c == "speed_radps" || c == "speed_rpm";
+      a = b + 1;
+    }
+    if (t && i && w) {
+      d.format = FileFormat::kRwaStepCsv;
+      d.reason = "the CSV header has time_s, current_A|current_mA and speed_radps|speed_rpm";
+      return d;
+    }
+    break;
+  }
   if (truthCsvLine(first)) {
     d.format = FileFormat::kTruthCsv;
     d.reason = "line 1 is 'd/m/yyyy,hh:mm:ss' followed by six numbers";
@@ -341,6 +362,7 @@ const char* fileFormatName(FileFormat f) {
     case FileFormat::kIersC04: return "iers_eop_c04";
     case FileFormat::kAttitudeTelemetryCsv: return "attitude_telemetry_csv";
     case FileFormat::kAem: return "ccsds_aem";
+    case FileFormat::kRwaStepCsv: return "rwa_step_csv";
   }
   return "unknown";
 }
@@ -366,6 +388,7 @@ std::string DetectedFormat::describe() const {
     case FileFormat::kIersC04: s = "IERS EOP C04 Earth orientation"; break;
     case FileFormat::kAttitudeTelemetryCsv: s = "ogns attitude telemetry CSV " + version; break;
     case FileFormat::kAem: s = "CCSDS AEM " + version + " (KVN)"; break;
+    case FileFormat::kRwaStepCsv: s = "reaction-wheel step record CSV (time_s, current, speed)"; break;
   }
   if (gzip) s += ", gzip-compressed";
   return s;

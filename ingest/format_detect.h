@@ -44,6 +44,7 @@ enum class FileFormat {
   kIersC04,
   kAttitudeTelemetryCsv,
   kAem,
+  kRwaStepCsv,  // reaction-wheel step record (ingest/rwa_step_csv.h)
 };
 
 struct DetectedFormat {

@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <random>
 #include <sstream>
 
@@ -39,7 +41,14 @@ class AdcsJobs : public ::testing::Test {
     r.method = method;
     r.path = path;
     r.body = body;
-    if (!body.empty()) r.headers["content-type"] = "application/json";
+    if (method == "POST" && path == "/v1/files") {
+      r.body_file = body;  // a path
+      r.body.clear();
+      r.headers["content-type"] = "application/octet-stream";
+      r.query["name"] = "step.csv";
+    } else if (!body.empty()) {
+      r.headers["content-type"] = "application/json";
+    }
     r.headers["authorization"] = "Bearer " + token;
     return svc_.handle(r);
   }
@@ -148,6 +157,31 @@ TEST_F(AdcsJobs, WheelFitRunsAsAJobWithProvenanceAndTrend) {
   ASSERT_EQ(res.at("inputs").size(), 2u);
   EXPECT_EQ(res.at("inputs")[0].at("name"), "week1.csv");
   EXPECT_EQ(res.at("inputs")[1].at("sha256"), storage::toHex(storage::sha256Of(b)));
+}
+
+// An uploaded step record (POST /v1/files detects rwa_step_csv) fitted by file
+// id: the result names the file id and its SHA-256 as stored at upload.
+TEST_F(AdcsJobs, WheelFitFromAnUploadedFileIsProvenanceLinked) {
+  const adcs::WheelParameters p = adcs::lorisWheelTable7();
+  const std::string csv = "# wheel 1 step test\n" + stepCsv(p, 300, 3);
+  const std::string path = (std::filesystem::temp_directory_path() / "ogns_rwa_step_upload.csv").string();
+  std::ofstream(path) << csv;
+  Response r = call("POST", "/v1/files", path, operator_);
+  ASSERT_EQ(r.status, 201) << r.body;
+  const Json f = Json::parse(r.body).at("file");
+  EXPECT_EQ(f.at("format"), "rwa_step_csv") << f.dump();
+  const std::int64_t fid = f.at("id").get<std::int64_t>();
+  r = call("POST", "/v1/rwa-fits", Json{{"files", {fid}}, {"inertia_kgm2", p.inertia_kgm2}}.dump(), operator_);
+  ASSERT_EQ(r.status, 202) << r.body;
+  const Json j = runAndGet(Json::parse(r.body).at("job").at("id").get<std::int64_t>());
+  ASSERT_EQ(j.at("status"), "succeeded") << j.dump().substr(0, 2000);
+  const Json& in = j.at("result").at("inputs");
+  ASSERT_EQ(in.size(), 1u);
+  EXPECT_EQ(in[0].at("file_id"), fid);
+  EXPECT_EQ(in[0].at("sha256"), storage::toHex(storage::sha256Of(csv)));
+  EXPECT_NEAR(j.at("result").at("joint_fit").at("torque_constant_NmpA").get<double>(), p.torque_constant_NmpA, 0.02 * p.torque_constant_NmpA);
+  // An unknown id: 404.
+  EXPECT_EQ(call("POST", "/v1/rwa-fits", Json{{"files", {fid + 100}}}.dump(), operator_).status, 404);
 }
 
 }  // namespace
