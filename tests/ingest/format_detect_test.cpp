@@ -114,5 +114,12 @@ TEST(FormatDetectIntegration, EverySharedFile) {
   EXPECT_THROW(detectFormat(ogns::test::sharedData("ground/PRSolve_Required.exp")), Error);
 }
 
+TEST(FormatDetect, ReactionWheelStepRecordCsv) {
+  EXPECT_EQ(mem("# step +500 mA\ntime_s,current_mA,speed_rpm,comment\n0,0,0,x\n").format, FileFormat::kRwaStepCsv);
+  EXPECT_EQ(fileFormatName(FileFormat::kRwaStepCsv), std::string("rwa_step_csv"));
+  // A speed column alone is not a step record.
+  EXPECT_THROW(mem("time_s,speed_rpm\n0,0\n"), Error);
+}
+
 }  // namespace
 }  // namespace ogns::ingest
