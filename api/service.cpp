@@ -25,6 +25,7 @@ Service::Service(ServiceConfig config, storage::Database db, std::chrono::system
   addReprocessingRoutes(router_, *ctx_);
   addDashboardRoutes(router_, *ctx_);
   addSourceRoutes(router_, *ctx_);
+  addAdcsRoutes(router_, *ctx_);
 }
 
 namespace {

@@ -80,5 +80,6 @@ void addAttitudeRunRoutes(Router& r, ServiceContext& ctx);   // /v1/attitude-run
 void addReprocessingRoutes(Router& r, ServiceContext& ctx);  // /v1/reprocessing
 void addDashboardRoutes(Router& r, ServiceContext& ctx);     // /v1/whoami, satellite track, OD run errors (web/)
 void addSourceRoutes(Router& r, ServiceContext& ctx);        // /v1/sources (automatic ingest)
+void addAdcsRoutes(Router& r, ServiceContext& ctx);          // /v1/adcs-sim-runs, /v1/rwa-fits
 
 }  // namespace ogns::api
