@@ -39,11 +39,13 @@ TEST(ImagingGraceARef, ThirtyDegreePlanOverTheRdekfOrbit) {
   const auto eph = rdekf::loadEphemeris({{dir + "brdc0800.07n.gz"}, {}, {}});
   const rdekf::Observations obs =
       rdekf::loadObservations(dir + "graa0800.07o.gz", *eph, orbit::PseudorangeObservable::kIonoFreeP1P2);
-  rdekf::FilterFlags f;
-  f.observable = "if-p1p2";
-  f.antenna_up = 0.45;
-  f.smoothing_window = 300.0;
-  const orbit::RdekfConfig config = rdekf::buildConfig(f);
+  rdekf::FilterFlags f;  // the model defaults of `ogns rdekf`
+  orbit::RdekfMeasurementSetup setup;  // the recommended set-up on this file (P1/P2, GRACE A antenna, smoothing)
+  setup.observable = orbit::PseudorangeObservable::kIonoFreeP1P2;
+  setup.antenna_up_m = 0.45;
+  setup.carrier_smoothing_s = 300.0;
+  setup.sigma_pseudorange_m = orbit::defaultPseudorangeSigma(setup.observable);
+  const orbit::RdekfConfig config = rdekf::buildConfig(f, setup);
   const Instant start = obs.epochs.front().t;
   const orbit::ArcFrame frame(start, EarthOrientation{});
   orbit::SpsFixOptions so;
@@ -53,7 +55,7 @@ TEST(ImagingGraceARef, ThirtyDegreePlanOverTheRdekfOrbit) {
   orbit::RdekfRunOptions o;
   o.start = ic.t;
   o.stop = obs.epochs.back().t;
-  o.carrier_smoothing = rdekf::carrierSmoothing(f);
+  o.carrier_smoothing = setup.carrierSmoothing();
   const orbit::RdekfRunResult r =
       orbit::runRdekf(config, frame, obs.epochs, orbit::MeasurementSchedule::everyEpoch(), ic, o);
   std::vector<TimedStateItrf> states;
