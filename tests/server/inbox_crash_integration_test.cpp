@@ -1,7 +1,7 @@
 // Crash safety of the watched inbox with the real daemon: `ogns serve` with
 // one inbox is killed with SIGKILL while it ingests a drop of 40 files
-// (two of ~8 MB that take a while, 35 small, 3 bad), three times at seeded
-// random points, then restarted and left to finish. Every file must end in
+// (two of ~8 MB that take a while, 35 small, 3 bad), three times as files
+// move (after 1, 3 and 8 more have left the inbox), then restarted and left to finish. Every file must end in
 // done/ or failed/ exactly once (no copy, no NAME.1 twin, none left
 // behind), each failed file with its sidecar, the database must hold each
 // good file once, and `ogns db check` must pass.
@@ -15,7 +15,6 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <set>
 #include <thread>
 
@@ -96,22 +95,40 @@ TEST(InboxCrashIntegration, SigkillDuringInboxIngestLosesAndDuplicatesNothing) {
   for (const auto& n : files(dir / "stage")) fs::rename(dir / "stage" / n, dir / "in" / n);
 
   const std::vector<std::string> serve = {"serve", "--config", cfg, "--db", db, "--port", "0", "--log-level", "info"};
-  std::mt19937 rng(20);
-  std::uniform_int_distribution<int> delay_ms(150, 1200);
+  // Each kill is driven by progress, not by a fixed delay (which on a quiet
+  // machine lands after the whole drop is ingested, and on a loaded one
+  // before the daemon starts): round r kills as soon as 1 / 3 / 8 more files
+  // have left the inbox since its start, so files are always still waiting.
+  auto count = [&](const fs::path& d) { return fs::is_directory(d) ? files(d).size() : std::size_t{0}; };
+  auto handled = [&] { return count(dir / "in" / "done") + count(dir / "in" / "failed"); };
+  auto servingLines = [&] {
+    std::ifstream in(log);
+    std::string line;
+    int n = 0;
+    while (std::getline(in, line)) n += line.find(" serving on ") != std::string::npos;
+    return n;
+  };
+  const std::size_t kill_after[3] = {1, 3, 8};
   int killed_mid_way = 0;
   for (int round = 0; round < 3; ++round) {
+    const std::size_t at_start = handled();
     const pid_t pid = spawn(bin, serve, log);
-    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
+    const auto t0 = std::chrono::steady_clock::now();
+    while (handled() < at_start + kill_after[round] && std::chrono::steady_clock::now() - t0 < 60s)
+      std::this_thread::sleep_for(1ms);
     const std::size_t before = files(dir / "in").size();
     kill(pid, SIGKILL);
     waitExit(pid);
     if (before > 0) ++killed_mid_way;
   }
   EXPECT_GE(killed_mid_way, 1) << "every kill came after the inbox was empty: the test checked nothing";
-  // The last start: left to finish, then stopped cleanly.
+  // The last start: left to finish, then stopped cleanly (SIGTERM only once
+  // it serves, so the signal meets its handler, not the default action).
+  const int serving_before = servingLines();
   const pid_t pid = spawn(bin, serve, log);
   const auto t0 = std::chrono::steady_clock::now();
-  while (!files(dir / "in").empty() && std::chrono::steady_clock::now() - t0 < 60s) std::this_thread::sleep_for(50ms);
+  while ((!files(dir / "in").empty() || servingLines() == serving_before) && std::chrono::steady_clock::now() - t0 < 60s)
+    std::this_thread::sleep_for(50ms);
   kill(pid, SIGTERM);
   EXPECT_EQ(waitExit(pid), 0);
 
