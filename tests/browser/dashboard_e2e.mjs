@@ -177,6 +177,16 @@ try {
   const overviewText = await p.textContent('#page');
   check(sats.items.every((s) => overviewText.includes(s.name)), `overview: shows the satellite ${sats.items.map((s) => s.name).join(', ')}`);
   check(overviewText.includes(`${nFlybys} flybys in ${nWindows} windows`), 'overview: the schedule\'s flyby and window counts');
+  {
+    const src = await apiGet('/v1/sources');
+    const stale = src.sources.filter((s) => !s.last_success || s.consecutive_failures > 0).length;
+    check(overviewText.includes(`Inputs (${src.sources.length} scheduled sources)`), `overview: the inputs card counts ${src.sources.length} sources as the API`);
+    check((await p.locator('[data-testid=inputs] .stale').count()) >= stale, `overview: ${stale} stale sources marked`);
+    const rep = await apiGet('/v1/reprocessing?limit=1');
+    const missing = rep.last[0]?.result?.missing_inputs ?? [];
+    check((await p.locator('[data-testid=missing-inputs] li').count()) === missing.length,
+      `overview: the latest nightly run's ${missing.length} missing inputs listed`);
+  }
   await visit(p, 'track');
   check((await p.locator('[data-testid=arcs] path[data-flyby]').count()) === nFlybys, `track: ${nFlybys} flyby arcs`);
   check((await p.locator('[data-testid=windows] path[data-window]').count()) === nWindows, `track: ${nWindows} receiver-on windows`);
@@ -240,6 +250,22 @@ try {
     return row && row.querySelector('[data-status=succeeded]');
   }, jobId, { timeout: 60000 }).then(() => true, () => false);
   check(finished, `jobs: job #${jobId} (SPS over 30 min) appears and reaches 'succeeded' without a reload`);
+  // Stale inputs: a nightly reprocessing of a day the demo holds no navigation or EOP for
+  // reports what it lacked, and the overview lists exactly that.
+  const rq = await apiPost('/v1/reprocessing/run', { window: { start: '2025-06-01T00:00:00Z', end: '2025-06-02T00:00:00Z' } });
+  const repJob = (await rq.json()).job?.id;
+  let repDone = null;
+  for (let i = 0; i < 300 && repJob; ++i) {
+    const j = await apiGet(`/v1/jobs/${repJob}`);
+    if (['succeeded', 'failed', 'cancelled'].includes(j.status)) { repDone = j; break; }
+    await new Promise((r) => setTimeout(r, 200));
+  }
+  const lacked = repDone?.result?.missing_inputs ?? [];
+  check(rq.status === 202 && lacked.length > 0, `API: reprocessing job #${repJob} of a day without inputs reports ${lacked.length} missing (${repDone?.status})`);
+  await visit(p, 'overview');
+  check((await p.locator('[data-testid=missing-inputs] li').count()) === lacked.length,
+    `overview: the nightly run's ${lacked.length} missing inputs listed as stale`);
+  await p.screenshot({ path: path.join(outDir, 'dashboard-overview-stale.png'), fullPage: true });
   check(op.errors.length === 0, `operator: no console errors ${op.errors.join(' | ')}`);
 
   // Admin: the audit log with the approval.

@@ -1,5 +1,7 @@
 // Overview: satellites, the latest OD run and its accuracy, the next flybys
-// of the newest schedule, schedule states, jobs.
+// of the newest schedule, schedule states, jobs, and the inputs: scheduled
+// sources that never succeeded or fail now (GET /v1/sources) and what the
+// latest nightly reprocessing lacked (its result's missing_inputs).
 import { api } from '../api.js';
 import { dur, h, iso, num, status, table } from '../format.js';
 import { isOrbitRun, latestSchedule, scheduleFlybys } from './common.js';
@@ -12,9 +14,9 @@ export async function render(root) {
     const runs = (await api('/v1/od-runs?limit=1000')).items.filter(isOrbitRun).sort((a, b) => b.id - a.id);
     return runs.length ? api(`/v1/od-runs/${runs[0].id}`) : null;  // the list leaves metrics out
   };
-  const [sats, latest, schedules, jobs, sched] = await Promise.all([
+  const [sats, latest, schedules, jobs, sched, sources, reprocessing] = await Promise.all([
     api('/v1/satellites?limit=1000'), latestRun(), api('/v1/schedules?limit=1000'),
-    api('/v1/jobs?limit=1000'), latestSchedule()]);
+    api('/v1/jobs?limit=1000'), latestSchedule(), api('/v1/sources'), api('/v1/reprocessing?limit=1')]);
   const byStatus = {};
   for (const s of schedules.items) byStatus[s.status] = (byStatus[s.status] || 0) + 1;
   const jobsBy = {};
@@ -56,5 +58,22 @@ export async function render(root) {
     jobs.items.length ? h('ul', {}, Object.entries(jobsBy).map(([k, v]) => h('li', {}, status(k), ` ${v}`))) : h('p', { class: 'muted' }, 'No jobs.'),
     h('p', {}, h('a', { href: '#/jobs' }, 'Jobs with live progress')));
 
-  root.append(h('div', { class: 'grid' }, satCard, odCard, flyCard, schedCard, jobCard));
+  // A source is stale when it never succeeded or its latest fetches failed.
+  const staleness = (s) => (!s.last_success ? 'never fetched'
+    : s.consecutive_failures > 0 ? `failing (${s.consecutive_failures}): ${s.last_error?.error ?? ''}` : null);
+  const nightly = reprocessing.last[0];
+  const missing = nightly?.result?.missing_inputs ?? [];
+  const inputsCard = h('div', { class: 'card wide', 'data-testid': 'inputs' }, h('h3', {}, `Inputs (${sources.sources.length} scheduled sources)`),
+    sources.sources.length ? table(null, [
+      { label: 'Source', value: (s) => s.id }, { label: 'Last success (UTC)', value: (s) => iso(s.last_success?.finished_at) },
+      { label: 'Next run (UTC)', value: (s) => iso(s.next_run) },
+      { label: 'State', value: (s) => { const st = staleness(s); return st ? h('strong', { class: 'stale' }, `stale: ${st}`) : 'ok'; } },
+    ], sources.sources, { 'data-testid': 'sources' })
+      : h('p', { class: 'muted' }, 'No scheduled sources configured (the sources section of the daemon\'s configuration): inputs arrive only by upload or a watched inbox.'),
+    !nightly ? h('p', { class: 'muted' }, 'No nightly reprocessing yet.')
+      : missing.length ? h('div', {}, h('p', {}, `Nightly reprocessing job #${nightly.id} lacked:`),
+        h('ul', { 'data-testid': 'missing-inputs' }, missing.map((m) => h('li', { class: 'stale' }, `${m.input}: ${m.detail}`))))
+        : h('p', {}, `Nightly reprocessing job #${nightly.id} had every input.`));
+
+  root.append(h('div', { class: 'grid' }, satCard, odCard, flyCard, schedCard, jobCard, inputsCard));
 }
