@@ -32,6 +32,7 @@
 #include "storage/ephemeris_store.h"
 #include "storage/observation_store.h"
 #include "storage/precise_store.h"
+#include "storage/paging.h"
 #include "storage/satellite_store.h"
 #include "storage/sha256.h"
 
@@ -54,16 +55,8 @@ std::string normalisedName(const std::string& s) {
 }
 
 std::vector<storage::SatelliteRecord> allSatellites(Database& db) {
-  std::vector<storage::SatelliteRecord> out;
   storage::SatelliteStore store(db);
-  storage::PageRequest page{0, 1000};
-  for (;;) {
-    auto p = store.list(page);
-    out.insert(out.end(), p.items.begin(), p.items.end());
-    if (!p.next_after_id) break;
-    page.after_id = *p.next_after_id;
-  }
-  return out;
+  return storage::listAll(store);
 }
 
 std::optional<storage::SatelliteRecord> matchByName(Database& db, const std::string& name, std::string* ambiguity) {

@@ -19,6 +19,7 @@
 #include "api/ingest_pipeline_json.h"
 #include "core/error.h"
 #include "server/command_registry.h"
+#include "server/database_path.h"
 #include "storage/database.h"
 
 namespace ogns::server {
@@ -32,16 +33,8 @@ struct IngestFlags {
   bool quiet = false;
 };
 
-void ensureParentDir(const std::string& path) {
-  const std::filesystem::path p(path);
-  if (path == ":memory:" || !p.has_parent_path()) return;
-  std::error_code ec;
-  std::filesystem::create_directories(p.parent_path(), ec);
-  if (ec) throw Error(ErrorCode::kIo, "cannot create directory '" + p.parent_path().string() + "': " + ec.message());
-}
-
 void runIngest(const IngestFlags& f) {
-  ensureParentDir(f.db);
+  ensureDatabaseDir(f.db);
   storage::Database db = storage::Database::open(f.db);
   const bool progress = !f.quiet && isatty(STDERR_FILENO) != 0;
   nlohmann::json results = nlohmann::json::array();

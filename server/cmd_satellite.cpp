@@ -14,24 +14,16 @@
 #include "api/codecs.h"
 #include "core/error.h"
 #include "server/command_registry.h"
+#include "server/database_path.h"
 #include "storage/audit_log.h"
 #include "storage/database.h"
+#include "storage/paging.h"
 #include "storage/satellite_store.h"
 
 namespace ogns::server {
 namespace {
 
 // The database is created (and migrated) when missing, its directory too, as `ogns ingest` does.
-storage::Database openDb(const std::string& path) {
-  const std::filesystem::path p(path);
-  if (path != ":memory:" && p.has_parent_path()) {
-    std::error_code ec;
-    std::filesystem::create_directories(p.parent_path(), ec);
-    if (ec) throw Error(ErrorCode::kIo, "cannot create directory '" + p.parent_path().string() + "': " + ec.message());
-  }
-  return storage::Database::open(path);
-}
-
 struct SatelliteFlags {
   std::string db = "var/ogns.db";
   std::string name;
@@ -68,7 +60,7 @@ void setupSatellite(CLI::App& app) {
   add->add_option("--antenna", f->antenna, "Antenna description")->capture_default_str();
   add->add_flag("--json", f->json, "Print the record as JSON");
   add->callback([f] {
-    storage::Database db = openDb(f->db);
+    storage::Database db = openDatabase(f->db);
     storage::SatelliteRecord s;
     s.name = f->name;
     if (f->norad > 0) s.norad_id = f->norad;
@@ -99,16 +91,9 @@ void setupSatellite(CLI::App& app) {
   CLI::App* list = cmd->add_subcommand("list", "List satellites");
   list->add_flag("--json", f->json, "JSON output");
   list->callback([f] {
-    storage::Database db = openDb(f->db);
+    storage::Database db = openDatabase(f->db);
     storage::SatelliteStore store(db);
-    std::vector<storage::SatelliteRecord> all;
-    storage::PageRequest page{0, 1000};
-    for (;;) {
-      auto p = store.list(page);
-      all.insert(all.end(), p.items.begin(), p.items.end());
-      if (!p.next_after_id) break;
-      page.after_id = *p.next_after_id;
-    }
+    const std::vector<storage::SatelliteRecord> all = storage::listAll(store);
     if (f->json) {
       nlohmann::json out = nlohmann::json::array();
       for (const auto& s : all) out.push_back(api::toJson(s));

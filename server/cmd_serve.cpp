@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "ogns_version.h"
 #include "server/command_registry.h"
+#include "server/database_path.h"
 #include "server/demo_scenario.h"
 #include "server/http_server.h"
 #include "server/inbox_watcher.h"
@@ -36,14 +37,6 @@ struct ServeFlags {
   int threads = 0, workers = 0;
   bool demo = false;
 };
-
-void ensureParentDir(const std::string& path) {
-  const std::filesystem::path p(path);
-  if (path == ":memory:" || !p.has_parent_path()) return;
-  std::error_code ec;
-  std::filesystem::create_directories(p.parent_path(), ec);
-  if (ec) throw Error(ErrorCode::kIo, "cannot create directory '" + p.parent_path().string() + "': " + ec.message());
-}
 
 // The dashboard's directory (server_config.h, web_dir): the configured one,
 // else next to the binary (build tree), else the install's share/ogns/web.
@@ -74,7 +67,7 @@ void runServe(const ServeFlags& f, const CLI::App& cmd) {
   if (cmd.count("--log-level")) c.log_level = f.log_level;
 
   spdlog::set_level(spdlog::level::from_str(c.log_level));
-  ensureParentDir(c.db_path);
+  ensureDatabaseDir(c.db_path);
   storage::Database database = storage::Database::open(c.db_path);
   const int schema = database.schemaVersion();
   const auto recovered = storage::JobStore(database).recoverAfterRestart();

@@ -14,22 +14,14 @@
 #include "api/planning_service.h"
 #include "core/error.h"
 #include "server/command_registry.h"
+#include "server/database_path.h"
 #include "storage/audit_log.h"
 #include "storage/database.h"
+#include "storage/paging.h"
 #include "storage/ground_station_store.h"
 
 namespace ogns::server {
 namespace {
-
-storage::Database openDb(const std::string& path) {
-  const std::filesystem::path p(path);
-  if (path != ":memory:" && p.has_parent_path()) {
-    std::error_code ec;
-    std::filesystem::create_directories(p.parent_path(), ec);
-    if (ec) throw Error(ErrorCode::kIo, "cannot create directory '" + p.parent_path().string() + "': " + ec.message());
-  }
-  return storage::Database::open(path);
-}
 
 struct StationFlags {
   std::string db = "var/ogns.db";
@@ -58,7 +50,7 @@ void setupStation(CLI::App& app) {
   add->add_option("--mask", f->mask_deg, "Elevation mask of a contact [deg] (0..90)")->capture_default_str()->check(CLI::Range(0.0, 90.0));
   add->add_flag("--json", f->json, "Print the record as JSON");
   add->callback([f] {
-    storage::Database db = openDb(f->db);
+    storage::Database db = openDatabase(f->db);
     storage::GroundStationRecord s;
     s.name = f->name;
     s.lat_deg = f->lat_deg;
@@ -83,16 +75,9 @@ void setupStation(CLI::App& app) {
   CLI::App* list = cmd->add_subcommand("list", "List ground stations");
   list->add_flag("--json", f->json, "JSON output");
   list->callback([f] {
-    storage::Database db = openDb(f->db);
+    storage::Database db = openDatabase(f->db);
     storage::GroundStationStore store(db);
-    std::vector<storage::GroundStationRecord> all;
-    storage::PageRequest page{0, 1000};
-    for (;;) {
-      auto p = store.list(page);
-      all.insert(all.end(), p.items.begin(), p.items.end());
-      if (!p.next_after_id) break;
-      page.after_id = *p.next_after_id;
-    }
+    const std::vector<storage::GroundStationRecord> all = storage::listAll(store);
     if (f->json) {
       nlohmann::json out = nlohmann::json::array();
       for (const auto& s : all) out.push_back(api::toJson(s));
@@ -115,7 +100,7 @@ void setupStation(CLI::App& app) {
   contacts->add_option("--run", f->run, "OD run id (source od)");
   contacts->add_flag("--json", f->json, "JSON output");
   contacts->callback([f] {
-    storage::Database db = openDb(f->db);
+    storage::Database db = openDatabase(f->db);
     const auto s = storage::GroundStationStore(db).findByName(f->name);
     if (!s) throw Error(ErrorCode::kNotFound, "no ground station named '" + f->name + "'", {.field = "--name", .got = f->name});
     std::map<std::string, std::string> q{{"satellite", f->satellite}, {"start", f->start}, {"end", f->end}, {"source", f->source}};

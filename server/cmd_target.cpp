@@ -21,25 +21,17 @@
 #include "core/error.h"
 #include "core/flyby/target_list.h"
 #include "server/command_registry.h"
+#include "server/database_path.h"
 #include "server/flyby_inputs.h"
 #include "storage/audit_log.h"
 #include "storage/database.h"
+#include "storage/paging.h"
 #include "storage/target_store.h"
 
 namespace ogns::server {
 namespace {
 
 // The database is created (and migrated) when missing, its directory too, as `ogns ingest` does.
-storage::Database openDb(const std::string& path) {
-  const std::filesystem::path p(path);
-  if (path != ":memory:" && p.has_parent_path()) {
-    std::error_code ec;
-    std::filesystem::create_directories(p.parent_path(), ec);
-    if (ec) throw Error(ErrorCode::kIo, "cannot create directory '" + p.parent_path().string() + "': " + ec.message());
-  }
-  return storage::Database::open(path);
-}
-
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
 struct TargetFlags {
@@ -114,7 +106,7 @@ void setupTarget(CLI::App& app) {
       ->check(CLI::Range(-90.0, 90.0));
   add->add_flag("--json", f->json, "Print the record as JSON");
   add->callback([f] {
-    storage::Database db = openDb(f->db);
+    storage::Database db = openDatabase(f->db);
     storage::TargetRecord t;
     t.name = f->name;
     t.lat_deg = f->lat_deg;
@@ -137,16 +129,9 @@ void setupTarget(CLI::App& app) {
   CLI::App* list = cmd->add_subcommand("list", "List targets");
   list->add_flag("--json", f->json, "JSON output");
   list->callback([f] {
-    storage::Database db = openDb(f->db);
+    storage::Database db = openDatabase(f->db);
     storage::TargetStore store(db);
-    std::vector<storage::TargetRecord> all;
-    storage::PageRequest page{0, 1000};
-    for (;;) {
-      auto p = store.list(page);
-      all.insert(all.end(), p.items.begin(), p.items.end());
-      if (!p.next_after_id) break;
-      page.after_id = *p.next_after_id;
-    }
+    const std::vector<storage::TargetRecord> all = storage::listAll(store);
     if (f->json) {
       nlohmann::json out = nlohmann::json::array();
       for (const auto& t : all) out.push_back(api::toJson(t));
@@ -166,7 +151,7 @@ void setupTarget(CLI::App& app) {
   import->add_flag("--json", f->json, "Print the counts as JSON");
   import->callback([f] {
     const std::vector<Target> targets = flyby::readTargets(f->file, f->mask_deg);
-    storage::Database db = openDb(f->db);
+    storage::Database db = openDatabase(f->db);
     std::int64_t created = 0, unchanged = 0, updated = 0;
     db.transaction([&] {
       storage::TargetStore store(db);

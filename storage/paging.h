@@ -22,4 +22,20 @@ struct Page {
 
 inline int clampLimit(int limit) { return limit < 1 ? 1 : (limit > 1000 ? 1000 : limit); }
 
+// Every row of a store's keyset-paged list(PageRequest), page by page
+// (1,000 rows each): for the CLI's `list` commands and the API's lookups
+// over all satellites.
+template <class Store>
+auto listAll(Store& store) {
+  decltype(store.list(PageRequest{}).items) all;
+  PageRequest page{0, 1000};
+  for (;;) {
+    auto p = store.list(page);
+    all.insert(all.end(), p.items.begin(), p.items.end());
+    if (!p.next_after_id) break;
+    page.after_id = *p.next_after_id;
+  }
+  return all;
+}
+
 }  // namespace ogns::storage
