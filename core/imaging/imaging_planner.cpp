@@ -185,8 +185,10 @@ ImagingPlan planImaging(const PointingGeometry& geo, std::span<const Pass> passe
     // 3. the earliest image start the slew allows
     const Instant latest = de - Duration::seconds(config.min_image_s);
     const Instant lo = std::max(ds, free_at);
+    // the slew ends on the tracking attitude at its own end (t - settle):
+    // the settle margin is flown tracking the target (see the header)
     auto planned = [&](const Instant& t) {
-      const attitude::Quaternion q_img = geo.targetAttitude(t, site);
+      const attitude::Quaternion q_img = geo.targetAttitude(t - Duration::seconds(config.settle_s), site);
       return at_rest ? slewFromRest(t, q_img) : slewFrom(q_free, t, q_img);
     };
     if (latest < lo) {
@@ -232,7 +234,7 @@ ImagingPlan planImaging(const PointingGeometry& geo, std::span<const Pass> passe
       continue;
     }
     const Instant t_img = *fit;
-    const attitude::Quaternion q_img = geo.targetAttitude(t_img, site);
+    const attitude::Quaternion q_img = geo.targetAttitude(t_img - Duration::seconds(config.settle_s), site);
     const std::size_t idx = plan.flybys.size();
     // 4. timeline up to the image: rest between images when both slews fit
     bool via_rest = at_rest;
@@ -263,9 +265,8 @@ ImagingPlan planImaging(const PointingGeometry& geo, std::span<const Pass> passe
     AttitudeSegment s = seg(SegmentKind::kSlew, ps.start, ps.start + Duration::seconds(ps.slew.duration()));
     s.slew = ps.slew;
     push(s);
-    AttitudeSegment settle = seg(SegmentKind::kHold, cursor, t_img);
+    AttitudeSegment settle = seg(SegmentKind::kTrack, cursor, t_img);  // settle margin: already tracking
     settle.flyby = idx;
-    settle.hold = q_img;
     push(settle);
     AttitudeSegment tr = seg(SegmentKind::kTrack, t_img, de);
     tr.flyby = idx;

@@ -28,11 +28,20 @@
 //     otherwise it holds the previous image's final attitude and slews
 //     directly. The rest attitude before a slew from rest is taken at that
 //     slew's start (solved by fixed-point iteration on T).
+//  5. Settle margin: the slew ends on the target-pointing attitude at
+//     t_img - settle_s and the profile TRACKS the target from there (a
+//     kTrack segment of settle_s before the image). A rest-to-rest slew ends
+//     at zero rate while tracking needs up to ~1 deg/s (LEO overhead pass):
+//     the attitude is continuous at the slew end, the rate steps there, and
+//     the controller has settle_s to converge on the moving target before the
+//     image window opens (plan_flythrough.h flies it through the wheel
+//     dynamics; 5 s suffice for 0.5 deg on the GRACE-A day, bench/RESULTS.md).
+//     The imageable test and the achieved image window include this margin.
 // Modelling limits: slews are rest-to-rest (the tracking rate at the end
 // of an image and at the start of the next, and the orbit rate of the
-// nadir attitude, up to ~1 deg/s for a LEO overhead pass, are not
-// matched); the imaged flybys are chosen greedily in order of rise (the
-// earlier flyby wins an overlap).
+// nadir attitude, are not matched: the settle margin absorbs the rate step);
+// the imaged flybys are chosen greedily in order of rise (the earlier flyby
+// wins an overlap).
 // Profile level: during an image window the attitude IS the target-pointing
 // attitude (pointing.h), so the boresight is on the target to rounding.
 
@@ -55,7 +64,7 @@ struct ImagingConfig {
   double max_off_nadir_rad = 45.0 * 3.14159265358979323846 / 180.0;  // off-nadir limit [rad]
   double min_image_s = 10.0;        // shortest useful image [s]
   double image_duration_s = 0.0;    // 0: image the whole off-nadir window [s]
-  double settle_s = 5.0;            // after each slew before imaging [s]
+  double settle_s = 5.0;            // tracking after each slew before imaging (point 5 above) [s]
   bool return_to_rest = true;       // rest (nadir) between images when both slews fit
   double search_step_s = 1.0;       // scan step of the slew-fit search [s]
 };

@@ -67,8 +67,11 @@ inline void checkImagingPlan(const PointingGeometry& geo, const ImagingPlan& pla
     }
     EXPECT_LE(geo.offNadir(f.image_start, site), c.max_off_nadir_rad + 1e-5);
     EXPECT_LE(geo.offNadir(f.image_end, site), c.max_off_nadir_rad + 1e-5);
-    // slew ends on the image start attitude
-    EXPECT_LT(attitude::errorAngle(s.slew.attitudeAt(s.slew.duration()), geo.targetAttitude(f.image_start, site)), 1e-9);
+    // slew ends on the tracking attitude settle_s before the image start
+    // (the settle margin is flown tracking)
+    EXPECT_LT(attitude::errorAngle(s.slew.attitudeAt(s.slew.duration()),
+                                   geo.targetAttitude(f.image_start - Duration::seconds(c.settle_s), site)),
+              1e-9);
     // profile level: boresight on the target through the image window
     double worst = 0.0;
     const double T = f.imageSeconds();
