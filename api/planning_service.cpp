@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "api/imaging_json.h"
 #include "api/json_io.h"
 #include "api/resolve_service.h"
 #include "core/error.h"
@@ -321,7 +322,8 @@ Json imagingConfigJson(const ImagingRequest& r) {
               {"uplink_margin_s", r.uplink_margin_s},
               {"min_contact_s", r.min_contact_s},
               {"uplink_lookback_h", r.uplink_lookback_s / 3600.0},
-              {"aem_step_s", r.aem_step_s}};
+              {"aem_step_s", r.aem_step_s},
+              {"flythrough", r.flythrough}};
 }
 
 Target stationTarget(const storage::GroundStationRecord& s) {
@@ -343,45 +345,6 @@ Json contactJson(const Pass& p, const storage::GroundStationRecord& s) {
               {"mask_deg", s.min_elevation_deg},
               {"starts_at_window", p.starts_at_window},
               {"ends_at_window", p.ends_at_window}};
-}
-
-Json slewJson(const imaging::SlewRecord& s, const imaging::ImagingPlan& plan, std::span<const Target> targets) {
-  const imaging::SlewLimits& l = s.slew.limits();
-  return Json{{"from", s.from_rest ? std::string("rest") : targets[plan.flybys[*s.from_flyby].target].name},
-              {"start", s.start.toIso8601(3)},
-              {"end", s.end.toIso8601(3)},
-              {"angle_deg", s.slew.angle() / kDeg},
-              {"duration_s", s.slew.duration()},
-              {"axis_body", vecJson(s.slew.axis())},
-              {"peak_rate_deg_s", s.peakRate() / kDeg},
-              {"peak_accel_deg_s2", s.peakAccel() / kDeg},
-              {"max_rate_deg_s", l.max_rate_radps / kDeg},
-              {"max_accel_deg_s2", l.max_accel_radps2 / kDeg},
-              {"coast_s", s.slew.profile().coast_time_s}};
-}
-
-Json planJson(const imaging::ImagingPlan& plan, std::span<const Target> targets, std::span<const std::int64_t> target_ids) {
-  Json flybys = Json::array();
-  for (const auto& f : plan.flybys) {
-    Json j{{"target", targets[f.target].name},
-           {"target_id", target_ids[f.target]},
-           {"status", imaging::imagingStatusName(f.status)},
-           {"imageable", f.status == imaging::ImagingStatus::kImageable},
-           {"reason", f.reason.empty() ? Json(nullptr) : Json(f.reason)},
-           {"min_off_nadir_deg", f.min_off_nadir_rad / kDeg},
-           {"slew", f.slew ? slewJson(*f.slew, plan, targets) : Json(nullptr)},
-           {"image_start", f.status == imaging::ImagingStatus::kImageable ? Json(f.image_start.toIso8601(3)) : Json(nullptr)},
-           {"image_end", f.status == imaging::ImagingStatus::kImageable ? Json(f.image_end.toIso8601(3)) : Json(nullptr)},
-           {"image_s", f.imageSeconds()}};
-    if (f.has_window) j["off_nadir_window"] = {{"start", f.window_start.toIso8601(3)}, {"end", f.window_end.toIso8601(3)}};
-    if (f.conflicting_flyby) j["conflicts_with"] = targets[plan.flybys[*f.conflicting_flyby].target].name;
-    flybys.push_back(std::move(j));
-  }
-  return Json{{"flybys", flybys},
-              {"flyby_count", plan.flybys.size()},
-              {"imageable", plan.imageable},
-              {"image_s", plan.image_seconds},
-              {"segments", plan.timeline.size()}};
 }
 
 std::vector<storage::AttitudeCommandRecord> attitudeCommands(const imaging::ImagingPlan& plan,
@@ -430,7 +393,7 @@ ImagingRequest parseImagingRequest(storage::Database& db, const Json& b) {
     rejectUnknownFields(b, {"stations", "inertia_kgm2", "wheel_momentum_nms", "wheel_torque_nm", "max_rate_deg_s",
                             "max_accel_deg_s2", "boresight", "secondary_axis", "secondary", "max_off_nadir_deg",
                             "image_duration_s", "min_image_s", "settle_s", "uplink_margin_s", "min_contact_s",
-                            "uplink_lookback_h", "aem_step_s"});
+                            "uplink_lookback_h", "aem_step_s", "flythrough"});
     ImagingRequest r;
     if (!b.contains("stations") || !b["stations"].is_array() || b["stations"].empty()) {
       throw Error(ErrorCode::kInvalidArgument, "imaging needs 'stations': ground station names or ids for the uplink",
@@ -477,6 +440,12 @@ ImagingRequest parseImagingRequest(storage::Database& db, const Json& b) {
     r.min_contact_s = optionalNumber(b, "min_contact_s", 0, 3600).value_or(60.0);
     r.uplink_lookback_s = optionalNumber(b, "uplink_lookback_h", 0, 72).value_or(24.0) * 3600.0;
     r.aem_step_s = optionalNumber(b, "aem_step_s", 1, 3600).value_or(30.0);
+    if (b.contains("flythrough")) {
+      if (!b["flythrough"].is_boolean()) {
+        throw Error(ErrorCode::kInvalidArgument, "flythrough must be true or false", {.field = "flythrough", .got = b["flythrough"].dump()});
+      }
+      r.flythrough = b["flythrough"].get<bool>();
+    }
     imaging::validateImagingConfig(c);
     return r;
   });
@@ -576,7 +545,13 @@ ImagingOutcome runImaging(const ImagingRequest& ir, const FlybyPrediction& p, co
   ImagingOutcome out;
   storage::ScheduleImagingRecord& rec = out.record;
   rec.config_json = imagingConfigJson(ir).dump();
-  rec.plan_json = planJson(plan, p.targets, p.target_ids).dump();
+  if (ir.flythrough) {
+    const imaging::FlythroughConfig fc;
+    const imaging::FlythroughResult fr = imaging::flyImagingPlan(geo, plan, p.targets, fc);
+    rec.plan_json = imagingPlanJson(plan, p.targets, p.target_ids, &fr, &fc).dump();
+  } else {
+    rec.plan_json = imagingPlanJson(plan, p.targets, p.target_ids).dump();
+  }
   rec.contacts_json = cj.dump();
   if (first) {
     rec.first_command_gps = first->gpsSeconds();

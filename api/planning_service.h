@@ -82,6 +82,10 @@ struct ImagingRequest {
   double min_contact_s = 60.0;       // shortest contact that can carry an upload
   double uplink_lookback_s = 86400.0;  // contacts searched from horizon start minus this
   double aem_step_s = 30.0;          // AEM sample step (plus every segment boundary)
+  // Fly the plan through the reaction-wheel dynamics (plan_flythrough.h,
+  // default wheels / controller / noise) and store the per-flyby summary in
+  // the plan ("flythrough": true; ~0.1 s of CPU per imageable flyby).
+  bool flythrough = false;
 };
 
 struct ScheduleRequest {

@@ -67,7 +67,11 @@ const Json kScheduleSchema = {
           {"uplink_margin_s", {{"type", "number"}, {"minimum", 0}}},
           {"min_contact_s", {{"type", "number"}, {"minimum", 0}}},
           {"uplink_lookback_h", {{"type", "number"}, {"minimum", 0}, {"maximum", 72}}},
-          {"aem_step_s", {{"type", "number"}, {"minimum", 1}}}}}}}}}};
+          {"aem_step_s", {{"type", "number"}, {"minimum", 1}}},
+          {"flythrough",
+           {{"type", "boolean"},
+            {"description", "fly the plan through the reaction-wheel dynamics and report per flyby the share of the image "
+                            "window with the boresight within 0.5 deg (default false; ~0.1 s CPU per imageable flyby)"}}}}}}}}}};
 
 std::string who(const Request& req) { return req.principal ? req.principal->name : "api"; }
 

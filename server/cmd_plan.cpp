@@ -4,12 +4,21 @@
 // time-tagged command list (GPS_ON, ODS_FINE, ODS_COARSE, GPS_OFF), duty
 // cycle and energy (core/ogns/duty_cycle_schedule.h). Output as a table,
 // CSV (the command list) or JSON. No algorithm lives here.
+// With imaging options (--inertia, --wheel-momentum, --wheel-torque and at
+// least one --station): the imaging plan of issue 16 as POST /v1/schedules
+// makes it (core/imaging: target-pointing profiles, eigenaxis slews, the
+// settle margin, ground-station contacts, the upload deadline; the same
+// defaults and the same JSON, api/imaging_json.h), optionally flown through
+// the reaction-wheel dynamics (--flythrough, core/imaging/plan_flythrough.h).
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <optional>
+#include <span>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -19,7 +28,11 @@
 #include "core/flyby/exact_predictor.h"
 #include "core/flyby/sgp4_ephemeris.h"
 #include "core/flyby/thesis_runner.h"
+#include "core/imaging/imaging_planner.h"
+#include "core/imaging/plan_flythrough.h"
+#include "core/imaging/uplink.h"
 #include "core/ogns/duty_cycle_schedule.h"
+#include "api/imaging_json.h"
 #include "server/command_registry.h"
 #include "server/eop_option.h"
 #include "server/flyby_inputs.h"
@@ -45,9 +58,110 @@ struct PlanFlags {
   std::string eop_file;
   bool csv = false, json = false;
   std::string output;
+  // imaging (issue 16); the API's defaults (api/planning_service.cpp)
+  std::vector<double> inertia;  // Ixx,Iyy,Izz [kg m^2]
+  double wheel_momentum_nms = 0.0, wheel_torque_nm = 0.0;
+  double max_rate_deg_s = 0.0, max_accel_deg_s2 = 0.0;
+  std::vector<double> boresight{0.0, 0.0, 1.0}, secondary_axis{1.0, 0.0, 0.0};
+  std::string secondary = "velocity";
+  double max_off_nadir_deg = 45.0, image_duration_s = 0.0, min_image_s = 10.0, settle_s = 5.0;
+  std::vector<std::string> stations;
+  std::string stations_file;
+  double station_mask_deg = 5.0;
+  double uplink_margin_s = 600.0, min_contact_s = 60.0, uplink_lookback_h = 24.0;
+  bool flythrough = false;
+  bool imaging() const { return !inertia.empty() || wheel_momentum_nms > 0.0 || wheel_torque_nm > 0.0 || !stations.empty() || !stations_file.empty(); }
 };
 
 std::string utc(const Instant& t) { return t.toIso8601(3); }
+
+Eigen::Vector3d vec3Flag(const std::vector<double>& v, const char* field) {
+  if (v.size() != 3) {
+    throw Error(ErrorCode::kInvalidArgument, std::string("--") + field + " takes three numbers x,y,z",
+                {.field = field, .got = std::to_string(v.size()) + " numbers"});
+  }
+  return Eigen::Vector3d(v[0], v[1], v[2]);
+}
+
+imaging::ImagingConfig imagingConfigOf(const PlanFlags& o) {
+  imaging::ImagingConfig c;
+  if (o.inertia.empty()) throw Error(ErrorCode::kInvalidArgument, "imaging needs --inertia Ixx,Iyy,Izz [kg m^2]", {.field = "inertia_kgm2"});
+  c.agility.inertia_kgm2 = vec3Flag(o.inertia, "inertia").asDiagonal();
+  c.agility.wheel_momentum_nms = o.wheel_momentum_nms;
+  c.agility.wheel_torque_nm = o.wheel_torque_nm;
+  if (o.max_rate_deg_s < 0.0 || o.max_accel_deg_s2 < 0.0) {
+    throw Error(ErrorCode::kInvalidArgument, "--max-rate and --max-accel must be > 0",
+                {.field = o.max_rate_deg_s < 0.0 ? "max_rate_deg_s" : "max_accel_deg_s2"});
+  }
+  c.agility.rate_cap_radps = o.max_rate_deg_s * kDeg;
+  c.agility.accel_cap_radps2 = o.max_accel_deg_s2 * kDeg;
+  c.pointing.boresight_B = vec3Flag(o.boresight, "boresight");
+  c.pointing.secondary_B = vec3Flag(o.secondary_axis, "secondary-axis");
+  if (o.secondary == "sun") c.pointing.secondary = imaging::SecondaryReference::kSun;
+  else if (o.secondary == "velocity") c.pointing.secondary = imaging::SecondaryReference::kVelocity;
+  else throw Error(ErrorCode::kInvalidArgument, "unknown --secondary", {.field = "secondary", .expected = "sun | velocity", .got = o.secondary});
+  c.max_off_nadir_rad = o.max_off_nadir_deg * kDeg;
+  c.image_duration_s = o.image_duration_s;
+  c.min_image_s = o.min_image_s;
+  c.settle_s = o.settle_s;
+  imaging::validateImagingConfig(c);
+  return c;
+}
+
+struct ImagingOutput {
+  imaging::ImagingPlan plan;
+  std::vector<Target> stations;
+  std::vector<Pass> contacts;
+  std::optional<Instant> first_command;
+  imaging::UplinkChoice uplink;
+  std::optional<imaging::FlythroughResult> flight;
+  imaging::FlythroughConfig flight_config;
+};
+
+// The API's runImaging (api/planning_service.cpp) on the command line's inputs.
+ImagingOutput runImagingPlan(const PlanFlags& o, const ItrfEphemeris& eph, const EarthOrientation& eop,
+                             std::span<const Pass> passes, std::span<const Target> targets, const DutyCycleSchedule& s,
+                             const Instant& start, const Instant& stop) {
+  ImagingOutput out;
+  const imaging::ImagingConfig c = imagingConfigOf(o);
+  if (!o.stations_file.empty()) out.stations = flyby::readTargets(o.stations_file, o.station_mask_deg);
+  for (const std::string& t : o.stations) out.stations.push_back(flyby::parseTargetArgument(t, o.station_mask_deg));
+  if (out.stations.empty()) {
+    throw Error(ErrorCode::kInvalidArgument, "imaging needs an uplink station: --station Name:lat,lon[,height[,mask]] or --stations FILE",
+                {.field = "stations"});
+  }
+  if (o.uplink_margin_s < 0.0 || o.min_contact_s < 0.0 || o.uplink_lookback_h < 0.0 || o.uplink_lookback_h > 72.0) {
+    throw Error(ErrorCode::kInvalidArgument, "--uplink-margin and --min-contact must be >= 0, --uplink-lookback in 0..72 h",
+                {.field = "uplink"});
+  }
+  const Instant t0 = std::max(start, eph.begin()), t1 = std::min(stop, eph.end());
+  const imaging::PointingGeometry geo(eph, eop, c.pointing);
+  out.plan = imaging::planImaging(geo, passes, targets, t0, t1, c);
+  if (!s.commands.empty()) out.first_command = s.commands.front().t;
+  for (const auto& seg : out.plan.timeline) {
+    if (seg.kind == imaging::SegmentKind::kSlew) {
+      if (!out.first_command || seg.start < *out.first_command) out.first_command = seg.start;
+      break;
+    }
+  }
+  const Instant c0 = std::max(eph.begin(), start - Duration::seconds(o.uplink_lookback_h * 3600.0));
+  out.contacts = findPassesExact(eph, out.stations, c0, t1);
+  if (out.contacts.empty()) {
+    throw Error(ErrorCode::kUnprocessable, "no contact of the stations with the satellite between " + c0.toIso8601(0) +
+                                               " and " + t1.toIso8601(0) + ": add a station or lower its mask",
+                {.field = "stations"});
+  }
+  std::vector<std::string> names;
+  for (const Target& t : out.stations) names.push_back(t.name);
+  if (out.first_command) {
+    out.uplink = imaging::chooseUplinkContact(out.contacts, names, *out.first_command, o.uplink_margin_s, o.min_contact_s);
+  } else {
+    out.uplink.ok = true;
+    out.uplink.note = "no commands in the horizon: nothing to upload";
+  }
+  if (o.flythrough) out.flight = imaging::flyImagingPlan(geo, out.plan, targets, out.flight_config);
+  return out;
+}
 
 void runPlan(const PlanFlags& o) {
   std::vector<sgp4::MeanElements> sets = flyby::readElementSets(o.tle);
@@ -115,6 +229,8 @@ void runPlan(const PlanFlags& o) {
   const DutyCycleSchedule s = buildDutyCycleSchedule(passes, targets, start, stop, sp);
   std::size_t served = 0;  // flybys with a window in the horizon
   for (const ReceiverWindow& w : s.windows) served += w.reasons.size();
+  std::optional<ImagingOutput> img;
+  if (o.imaging()) img = runImagingPlan(o, eph, eop, passes, targets, s, start, stop);
 
   FILE* out = stdout;
   std::unique_ptr<FILE, int (*)(FILE*)> file(nullptr, std::fclose);
@@ -181,6 +297,28 @@ void runPlan(const PlanFlags& o) {
                     {"on_s", s.on_seconds},
                     {"duty_cycle", s.duty_cycle},
                     {"energy_wh", s.energy_wh}};
+    if (img) {
+      const nlohmann::json plan = api::imagingPlanJson(img->plan, targets, {}, img->flight ? &*img->flight : nullptr,
+                                                       img->flight ? &img->flight_config : nullptr);
+      nlohmann::ordered_json contacts = nlohmann::ordered_json::array();
+      for (const Pass& c : img->contacts) {
+        contacts.push_back({{"station", img->stations[c.target].name},
+                            {"rise", utc(c.rise)},
+                            {"culmination", utc(c.culmination)},
+                            {"set", utc(c.set)},
+                            {"duration_s", c.durationSeconds()},
+                            {"max_elevation_deg", c.max_elevation_rad / kDeg},
+                            {"mask_deg", img->stations[c.target].min_elevation_rad / kDeg}});
+      }
+      j["imaging"] = {{"plan", nlohmann::ordered_json::parse(plan.dump())},
+                      {"contacts", contacts},
+                      {"uplink",
+                       {{"ok", img->uplink.ok},
+                        {"first_command", img->first_command ? nlohmann::ordered_json(utc(*img->first_command)) : nlohmann::ordered_json(nullptr)},
+                        {"deadline", img->uplink.ok && img->uplink.contact ? nlohmann::ordered_json(utc(img->uplink.deadline)) : nlohmann::ordered_json(nullptr)},
+                        {"station", img->uplink.contact ? nlohmann::ordered_json(img->stations[img->contacts[*img->uplink.contact].target].name) : nlohmann::ordered_json(nullptr)},
+                        {"note", img->uplink.note}}}};
+    }
     std::fprintf(out, "%s\n", j.dump(2).c_str());
     return;
   }
@@ -220,6 +358,39 @@ void runPlan(const PlanFlags& o) {
                "GPS_OFF, TTFF included); energy %.2f Wh\n",
                s.windows.size(), served, s.on_seconds / 60.0, (stop - start).toMinutes(), 100.0 * s.duty_cycle,
                s.energy_wh);
+  if (img) {
+    const imaging::ImagingPlan& ip = img->plan;
+    std::map<std::size_t, const imaging::FlybyFlight*> flights;
+    if (img->flight) for (const auto& f : img->flight->flights) flights[f.flyby] = &f;
+    std::fprintf(out, "\nimaging: %zu flybys, %zu imageable, %.0f s imaged (off-nadir <= %.1f deg, settle %.1f s)\n",
+                 ip.flybys.size(), ip.imageable, ip.image_seconds, ip.config.max_off_nadir_rad / kDeg, ip.config.settle_s);
+    std::fprintf(out, "%-16s %-20s %-20s %7s %8s %9s %10s %8s %s  %s\n", "target", "status", "image start (UTC)", "slew_s",
+                 "slew_deg", "peak_dps", "peak_dps2", "image_s", img->flight ? "  within%  max_deg" : "", "reason");
+    for (std::size_t i = 0; i < ip.flybys.size(); ++i) {
+      const imaging::FlybyImaging& f = ip.flybys[i];
+      const bool sl = f.slew.has_value(), ok = f.status == imaging::ImagingStatus::kImageable;
+      std::string fly;
+      if (auto it = flights.find(i); it != flights.end()) {
+        char b[64];
+        std::snprintf(b, sizeof b, " %8.2f %8.3f", 100.0 * it->second->within_fraction, it->second->max_error_rad / kDeg);
+        fly = b;
+      } else if (img->flight) {
+        fly = std::string(18, ' ');
+      }
+      std::fprintf(out, "%-16s %-20s %-20s %7.1f %8.1f %9.3f %10.3f %8.1f%s  %s\n", targets[f.target].name.c_str(),
+                   imaging::imagingStatusName(f.status), ok ? f.image_start.toIso8601(0).c_str() : "-",
+                   sl ? f.slew->slew.duration() : 0.0, sl ? f.slew->slew.angle() / kDeg : 0.0, sl ? f.slew->peakRate() / kDeg : 0.0,
+                   sl ? f.slew->peakAccel() / kDeg : 0.0, f.imageSeconds(), fly.c_str(), f.reason.c_str());
+    }
+    std::fprintf(out, "contacts: %zu; upload: %s%s\n", img->contacts.size(), img->uplink.ok ? "ok, deadline " : "NOT POSSIBLE: ",
+                 img->uplink.ok && img->uplink.contact ? (utc(img->uplink.deadline) + " (" + img->uplink.note + ")").c_str()
+                                                       : img->uplink.note.c_str());
+    if (img->flight) {
+      std::fprintf(out, "fly-through (wheel dynamics): worst window %.2f %% within %.2f deg, worst error %.3f deg\n",
+                   100.0 * img->flight->worst_within_fraction, img->flight_config.tolerance_rad / kDeg,
+                   img->flight->worst_max_error_rad / kDeg);
+    }
+  }
   std::fprintf(out, "command list: --csv (or --json for everything)\n");
 }
 
@@ -232,7 +403,16 @@ void setupPlan(CLI::App& app) {
       "  ogns plan --tle iss.tle --target Halifax:44.6488,-63.5752 --mask 30 --sun 0 --csv > commands.csv\n"
       "Each flyby (exact predictor on SGP4) gets the receiver on from rise - margin - buffer - TTFF (GPS_ON) to\n"
       "set + margin + buffer (GPS_OFF); fine OD (ODS_FINE) from the expected first fix. margin = k x (sigma0 +\n"
-      "rate x TLE age) is the along-track timing uncertainty of the TLE. Windows closer than --min-off-gap merge.");
+      "rate x TLE age) is the along-track timing uncertainty of the TLE. Windows closer than --min-off-gap merge.\n"
+      "Imaging (issue 16; the plan POST /v1/schedules makes with an imaging block):\n"
+      "  ogns plan --tle grace-a.tle --targets tests/data/targets/cities23.csv --mask 30 --days 1 \\\n"
+      "      --inertia 0.02605,0.02605,0.02605 --wheel-momentum 1.906e-3 --wheel-torque 1.157e-3 \\\n"
+      "      --max-off-nadir 45 --image-duration 60 --station Kourou:5.25,-52.8,0,10 --json\n"
+      "  ogns plan --tle sat.tle --target Berlin:52.52,13.40 --mask 30 --inertia 0.08,0.10,0.05 --wheel-momentum 0.019 \\\n"
+      "      --wheel-torque 0.001157 --boresight 0,0,1 --secondary sun --stations stations.csv --flythrough\n"
+      "Every flyby is imageable or not with the reason; slews are minimum-time eigenaxis slews within\n"
+      "L_RW / I and tau / I; --flythrough flies the plan through 3 reaction wheels and reports per flyby the\n"
+      "share of the image window with the boresight within 0.5 deg.");
   cmd->add_option("--tle", o->tle, "TLE or OMM file of the satellite")->required();
   cmd->add_option("--norad", o->norad, "catalog number when the file holds several satellites");
   cmd->add_option("--targets", o->targets_file, "target list (name,lat_deg,lon_deg[,height_m,mask_deg,sun_deg])");
@@ -256,6 +436,26 @@ void setupPlan(CLI::App& app) {
   cmd->add_flag("--csv", o->csv, "the command list as CSV");
   cmd->add_flag("--json", o->json, "everything as JSON");
   cmd->add_option("-o,--output", o->output, "write to this file instead of standard output");
+  cmd->add_option("--inertia", o->inertia, "imaging: principal inertia Ixx,Iyy,Izz [kg m^2]")->delimiter(',');
+  cmd->add_option("--wheel-momentum", o->wheel_momentum_nms, "imaging: wheel momentum storage L_RW [N m s]");
+  cmd->add_option("--wheel-torque", o->wheel_torque_nm, "imaging: wheel torque [N m]");
+  cmd->add_option("--max-rate", o->max_rate_deg_s, "imaging: slew rate cap [deg/s] (default: L_RW / I)");
+  cmd->add_option("--max-accel", o->max_accel_deg_s2, "imaging: slew acceleration cap [deg/s^2] (default: tau / I)");
+  cmd->add_option("--boresight", o->boresight, "imaging: camera boresight body axis x,y,z (default 0,0,1)")->delimiter(',');
+  cmd->add_option("--secondary-axis", o->secondary_axis, "imaging: body axis steered to the secondary (default 1,0,0)")
+      ->delimiter(',');
+  cmd->add_option("--secondary", o->secondary, "imaging: secondary reference velocity (default) or sun");
+  cmd->add_option("--max-off-nadir", o->max_off_nadir_deg, "imaging: off-nadir limit [deg] (default 45)");
+  cmd->add_option("--image-duration", o->image_duration_s, "imaging: image length centred on culmination [s] (0: whole window)");
+  cmd->add_option("--min-image", o->min_image_s, "imaging: shortest useful image [s] (default 10)");
+  cmd->add_option("--settle", o->settle_s, "imaging: tracking margin after each slew [s] (default 5)");
+  cmd->add_option("--station", o->stations, "imaging: uplink station Name:lat,lon[,height[,mask]] (repeatable)");
+  cmd->add_option("--stations", o->stations_file, "imaging: station list file (the target-list format)");
+  cmd->add_option("--station-mask", o->station_mask_deg, "imaging: mask for stations without their own [deg] (default 5)");
+  cmd->add_option("--uplink-margin", o->uplink_margin_s, "imaging: contact must end this long before the first command [s] (600)");
+  cmd->add_option("--min-contact", o->min_contact_s, "imaging: shortest contact for an upload [s] (default 60)");
+  cmd->add_option("--uplink-lookback", o->uplink_lookback_h, "imaging: contacts searched from start minus this [h] (24)");
+  cmd->add_flag("--flythrough", o->flythrough, "imaging: fly the plan through the reaction-wheel dynamics");
   cmd->callback([o] { runPlan(*o); });
 }
 

@@ -78,6 +78,84 @@ TEST(CmdPlanIntegration, SevenDayScheduleIsConsistent) {
   EXPECT_THROW(runOgns({"plan", "--tle", catalog, "--targets", targets}), Error);
 }
 
+// `ogns plan` with imaging options (issue 16): the imaging block of the
+// JSON (the API's plan JSON, api/imaging_json.h) for GRACE-FO 1 over the
+// cities at 30 deg for one day, uplink through Svalbard: every flyby has a
+// status, every imageable one a slew within its limits and an image window
+// inside its pass; --flythrough adds the per-flyby wheel-dynamics summary,
+// each window >= 95 % within 0.5 deg; bad imaging options name the field.
+TEST(CmdPlanIntegration, ImagingPlanWithContactsAndFlythrough) {
+  const char* catalog = "/usr/share/rtklib/TLE_20201201txt.txt";
+  OGNS_REQUIRE_FILE(catalog, "rtklib");
+  const std::string dir = ::testing::TempDir();
+  const std::string targets = test::testData("targets/cities23.csv");
+  std::vector<std::string> args = {"plan", "--tle", catalog, "--norad", "43476", "--targets", targets, "--start",
+                                   "2020-12-01T00:00:00Z", "--days", "1", "--mask", "30", "--inertia", "0.02605,0.02605,0.02605",
+                                   "--wheel-momentum", "1.906e-3", "--wheel-torque", "1.157e-3", "--max-off-nadir", "45",
+                                   "--image-duration", "60", "--station", "Svalbard:78.23,15.39,500,5", "--flythrough",
+                                   "--json", "-o", dir + "img.json"};
+  runOgns(args);
+  const auto j = nlohmann::json::parse(slurp(dir + "img.json"));
+  ASSERT_TRUE(j.contains("imaging"));
+  const auto& plan = j["imaging"]["plan"];
+  ASSERT_GT(plan["flyby_count"].get<int>(), 10);
+  ASSERT_GT(plan["imageable"].get<int>(), 3);
+  std::size_t imageable = 0;
+  for (const auto& f : plan["flybys"]) {
+    EXPECT_FALSE(f["status"].get<std::string>().empty());
+    if (!f["imageable"].get<bool>()) {
+      EXPECT_FALSE(f["reason"].is_null());
+      continue;
+    }
+    ++imageable;
+    const auto& sl = f["slew"];
+    EXPECT_LE(sl["peak_rate_deg_s"].get<double>(), sl["max_rate_deg_s"].get<double>() * (1 + 1e-12));
+    EXPECT_LE(sl["peak_accel_deg_s2"].get<double>(), sl["max_accel_deg_s2"].get<double>() * (1 + 1e-12));
+    EXPECT_NEAR(sl["max_rate_deg_s"].get<double>(), 4.192, 1e-3);  // seed 000 Eq. 5.17
+    // the settle margin (5 s) between the slew end and the image start
+    EXPECT_GE((iso(f["image_start"]) - iso(sl["end"])).toSeconds(), 5.0 - 1e-3);
+    ASSERT_TRUE(f.contains("flythrough")) << f["target"];
+    EXPECT_GE(f["flythrough"]["within_tolerance_pct"].get<double>(), 95.0) << f["target"];
+  }
+  EXPECT_EQ(imageable, plan["imageable"].get<std::size_t>());
+  EXPECT_EQ(plan["flythrough"]["flights"].get<std::size_t>(), imageable);
+  EXPECT_GT(j["imaging"]["contacts"].size(), 3u);  // Svalbard sees a polar orbit every few revolutions
+  EXPECT_TRUE(j["imaging"]["uplink"].contains("ok"));
+  // The table face prints the same counts.
+  args.erase(args.end() - 3);  // --json
+  runOgns(args);
+  const std::string table = slurp(dir + "img.json");
+  EXPECT_NE(table.find("imaging: " + std::to_string(plan["flyby_count"].get<int>()) + " flybys, " +
+                       std::to_string(imageable) + " imageable"),
+            std::string::npos);
+  EXPECT_NE(table.find("fly-through (wheel dynamics)"), std::string::npos);
+  // Bad imaging options name the field.
+  auto field = [&](std::vector<std::string> a) {
+    try {
+      runOgns(a);
+    } catch (const Error& e) {
+      return e.context().field;
+    }
+    return std::string("no error");
+  };
+  const std::vector<std::string> base = {"plan", "--tle", catalog, "--norad", "43476", "--targets", targets, "--start",
+                                         "2020-12-01T00:00:00Z", "--days", "1", "--mask", "30"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> a = base;
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  };
+  EXPECT_EQ(field(with({"--inertia", "0.02,0.02,-0.01", "--wheel-momentum", "1e-3", "--wheel-torque", "1e-3", "--station",
+                        "S:0,0"})),
+            "inertia_kgm2");
+  EXPECT_EQ(field(with({"--inertia", "0.02,0.02,0.02", "--wheel-momentum", "1e-3", "--wheel-torque", "1e-3"})), "stations");
+  EXPECT_EQ(field(with({"--inertia", "0.02,0.02,0.02", "--wheel-momentum", "1e-3", "--wheel-torque", "1e-3", "--station",
+                        "S:0,0", "--max-rate", "-1"})),
+            "max_rate_deg_s");
+  EXPECT_EQ(field(with({"--inertia", "0.02,0.02,0.02", "--wheel-torque", "1e-3", "--station", "S:0,0"})),
+            "wheel_momentum_nms");
+}
+
 TEST(CmdTleFitIntegration, TleAndOmmFromTheTruthOrbit) {
   OGNS_REQUIRE_SHARED("grace-a-2007-080/GRAA_07_080.sp3.gz");
   const std::string dir = ::testing::TempDir();
