@@ -119,7 +119,10 @@ struct ImagingOutput {
 };
 
 // The API's runImaging (api/planning_service.cpp) on the command line's inputs.
-ImagingOutput runImagingPlan(const PlanFlags& o, const ItrfEphemeris& eph, const EarthOrientation& eop,
+// contact_eph: the same orbit from start - uplink lookback (contacts are
+// searched from there, as the API does).
+ImagingOutput runImagingPlan(const PlanFlags& o, const ItrfEphemeris& eph, const ItrfEphemeris& contact_eph,
+                             const EarthOrientation& eop,
                              std::span<const Pass> passes, std::span<const Target> targets, const DutyCycleSchedule& s,
                              const Instant& start, const Instant& stop) {
   ImagingOutput out;
@@ -144,8 +147,8 @@ ImagingOutput runImagingPlan(const PlanFlags& o, const ItrfEphemeris& eph, const
       break;
     }
   }
-  const Instant c0 = std::max(eph.begin(), start - Duration::seconds(o.uplink_lookback_h * 3600.0));
-  out.contacts = findPassesExact(eph, out.stations, c0, t1);
+  const Instant c0 = std::max(contact_eph.begin(), start - Duration::seconds(o.uplink_lookback_h * 3600.0));
+  out.contacts = findPassesExact(contact_eph, out.stations, c0, std::min(t1, contact_eph.end()));
   if (out.contacts.empty()) {
     throw Error(ErrorCode::kUnprocessable, "no contact of the stations with the satellite between " + c0.toIso8601(0) +
                                                " and " + t1.toIso8601(0) + ": add a station or lower its mask",
@@ -230,7 +233,11 @@ void runPlan(const PlanFlags& o) {
   std::size_t served = 0;  // flybys with a window in the horizon
   for (const ReceiverWindow& w : s.windows) served += w.reasons.size();
   std::optional<ImagingOutput> img;
-  if (o.imaging()) img = runImagingPlan(o, eph, eop, passes, targets, s, start, stop);
+  if (o.imaging()) {
+    const Sgp4Ephemeris contact_eph(el, std::min(p0, start - Duration::seconds(std::clamp(o.uplink_lookback_h, 0.0, 72.0) * 3600.0)),
+                                    p1, eop);
+    img = runImagingPlan(o, eph, contact_eph, eop, passes, targets, s, start, stop);
+  }
 
   FILE* out = stdout;
   std::unique_ptr<FILE, int (*)(FILE*)> file(nullptr, std::fclose);
