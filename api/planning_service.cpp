@@ -546,7 +546,8 @@ ImagingOutcome runImaging(const ImagingRequest& ir, const FlybyPrediction& p, co
   storage::ScheduleImagingRecord& rec = out.record;
   rec.config_json = imagingConfigJson(ir).dump();
   if (ir.flythrough) {
-    const imaging::FlythroughConfig fc;
+    imaging::FlythroughConfig fc;
+    fc.wheel = imaging::flightWheelFor(ir.config.agility);
     const imaging::FlythroughResult fr = imaging::flyImagingPlan(geo, plan, p.targets, fc);
     rec.plan_json = imagingPlanJson(plan, p.targets, p.target_ids, &fr, &fc).dump();
   } else {

@@ -162,7 +162,10 @@ ImagingOutput runImagingPlan(const PlanFlags& o, const ItrfEphemeris& eph, const
     out.uplink.ok = true;
     out.uplink.note = "no commands in the horizon: nothing to upload";
   }
-  if (o.flythrough) out.flight = imaging::flyImagingPlan(geo, out.plan, targets, out.flight_config);
+  if (o.flythrough) {
+    out.flight_config.wheel = imaging::flightWheelFor(c.agility);
+    out.flight = imaging::flyImagingPlan(geo, out.plan, targets, out.flight_config);
+  }
   return out;
 }
 

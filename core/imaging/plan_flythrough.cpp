@@ -75,6 +75,17 @@ adcs::WheelParameters lorisFlightWheel() {
   return p;
 }
 
+adcs::WheelParameters flightWheelFor(const AgilityConfig& a) {
+  validateAgility(a);
+  adcs::WheelParameters p = lorisFlightWheel();
+  const double kh = a.wheel_momentum_nms / 1.906e-3, kt = a.wheel_torque_nm / 1.157e-3;
+  p.inertia_kgm2 *= kh;
+  p.torque_constant_NmpA *= kt;
+  p.viscous_Nms *= kt;
+  p.coulomb_Nm *= kt;
+  return p;
+}
+
 adcs::TrackingGains defaultFlightGains() {
   adcs::TrackingGains g;
   g.natural_frequency_radps = 1.0;

@@ -62,6 +62,14 @@ namespace ogns::imaging {
 // the Table 7 friction).
 adcs::WheelParameters lorisFlightWheel();
 
+// The LORIS flight wheel sized to a plan's agility (for platforms other
+// than seed 000's): inertia scaled by L_RW / 1.906e-3 N m s (the momentum at
+// the same 1800 rpm limit equals the planner's L_RW), torque constant and
+// friction by tau_max / 1.157e-3 N m (the same current limit gives the
+// planner's torque with the same margin over friction). Identity for the
+// seed-000 platform.
+adcs::WheelParameters flightWheelFor(const AgilityConfig& agility);
+
 // wn = 1 rad/s, zeta = 0.9, integral pole 0.3 rad/s (removes the steady
 // error a friction-model error leaves: tests/server/imaging_grace_test.cpp).
 adcs::TrackingGains defaultFlightGains();

@@ -260,6 +260,36 @@ TEST_F(ImagingSchedule, ApprovalRefusedWhenNoContactUploadsInTime) {
   EXPECT_NE(msg.find("Svalbard"), std::string::npos) << msg;
 }
 
+// "flythrough": true: the plan flown through the reaction-wheel dynamics
+// (core/imaging/plan_flythrough.h, wheels sized to the request's L_RW and
+// torque): a summary on every imageable flyby and on the plan, each window
+// >= 95 % within 0.5 deg; a non-boolean is a 400 naming the field.
+TEST_F(ImagingSchedule, FlythroughSummaryPerFlyby) {
+  Json im = imaging();
+  im["flythrough"] = true;
+  const Response c = call("POST", "/v1/schedules", scheduleBody(im));
+  ASSERT_EQ(c.status, 201) << c.body;
+  const Json plan = js(c)["imaging"]["plan"];
+  std::size_t flights = 0;
+  for (const Json& f : plan["flybys"]) {
+    if (!f["imageable"].get<bool>()) {
+      EXPECT_FALSE(f.contains("flythrough"));
+      continue;
+    }
+    ++flights;
+    ASSERT_TRUE(f.contains("flythrough")) << f.dump();
+    EXPECT_GE(f["flythrough"]["within_tolerance_pct"].get<double>(), 95.0) << f.dump();
+    EXPECT_LT(f["flythrough"]["max_wheel_speed_rpm"].get<double>(), 1800.0 + 1e-6);
+  }
+  EXPECT_GT(flights, 0u);
+  EXPECT_EQ(plan["flythrough"]["flights"].get<std::size_t>(), flights);
+  EXPECT_EQ(plan["flythrough"]["meeting_95pct"].get<std::size_t>(), flights);
+  im["flythrough"] = "yes";
+  const Response bad = call("POST", "/v1/schedules", scheduleBody(im));
+  EXPECT_EQ(bad.status, 400) << bad.body;
+  EXPECT_EQ(field(bad), "imaging.flythrough");
+}
+
 TEST_F(ImagingSchedule, BadImagingRequestsNameTheField) {
   auto post = [&](const Json& im) { return call("POST", "/v1/schedules", scheduleBody(im)); };
   Json im = imaging();
