@@ -84,7 +84,7 @@ struct ImagingRequest {
   double aem_step_s = 30.0;          // AEM sample step (plus every segment boundary)
   // Fly the plan through the reaction-wheel dynamics (plan_flythrough.h,
   // default wheels / controller / noise) and store the per-flyby summary in
-  // the plan ("flythrough": true; ~0.1 s of CPU per imageable flyby).
+  // the plan ("flythrough": true; ~10 ms of CPU per imageable flyby, bench/RESULTS.md).
   bool flythrough = false;
 };
 

@@ -71,7 +71,7 @@ const Json kScheduleSchema = {
           {"flythrough",
            {{"type", "boolean"},
             {"description", "fly the plan through the reaction-wheel dynamics and report per flyby the share of the image "
-                            "window with the boresight within 0.5 deg (default false; ~0.1 s CPU per imageable flyby)"}}}}}}}}}};
+                            "window with the boresight within 0.5 deg (default false; ~10 ms CPU per imageable flyby)"}}}}}}}}}};
 
 std::string who(const Request& req) { return req.principal ? req.principal->name : "api"; }
 

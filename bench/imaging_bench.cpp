@@ -7,7 +7,11 @@
 //                        the upload deadline before the first slew
 //   BM_ImagingWeekAem    the same plus the attitude profile sampled every
 //                        30 s (what the AEM export writes)
-// Counters: flybys, imageable, contacts.
+//   BM_FlythroughDay     (separate from the 0.2 s budget) the first day's plan
+//                        flown through the reaction-wheel dynamics
+//                        (plan_flythrough.h defaults, wheels sized to the
+//                        platform): only the fly-through is timed
+// Counters: flybys, imageable, contacts (flights, steps, worst_pct).
 // Run: build/bench/imaging_bench --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 
 #include <benchmark/benchmark.h>
@@ -19,6 +23,7 @@
 #include "core/flyby/exact_predictor.h"
 #include "core/flyby/sgp4_ephemeris.h"
 #include "core/imaging/imaging_planner.h"
+#include "core/imaging/plan_flythrough.h"
 #include "core/imaging/uplink.h"
 
 namespace {
@@ -106,7 +111,28 @@ void run(benchmark::State& st, bool sample) {
 
 void BM_ImagingWeek(benchmark::State& st) { run(st, false); }
 void BM_ImagingWeekAem(benchmark::State& st) { run(st, true); }
+void BM_FlythroughDay(benchmark::State& st) {
+  const std::vector<Target> targets = hundredTargets();
+  const imaging::ImagingConfig c = config();
+  const Instant stop = kStart + Duration::days(1);
+  const Sgp4Ephemeris eph(graceFo(), kStart - Duration::days(1), stop);
+  const std::vector<Pass> passes = findPassesExact(eph, targets, kStart, stop);
+  const imaging::PointingGeometry geo(eph, EarthOrientation{}, c.pointing);
+  const imaging::ImagingPlan plan = imaging::planImaging(geo, passes, targets, kStart, stop, c);
+  imaging::FlythroughConfig fc;
+  fc.wheel = imaging::flightWheelFor(c.agility);
+  imaging::FlythroughResult r;
+  for (auto _ : st) {
+    r = imaging::flyImagingPlan(geo, plan, targets, fc);
+    benchmark::DoNotOptimize(r.worst_within_fraction);
+  }
+  st.counters["flights"] = static_cast<double>(r.flights.size());
+  st.counters["steps"] = static_cast<double>(r.steps);
+  st.counters["worst_pct"] = 100.0 * r.worst_within_fraction;
+}
+
 BENCHMARK(BM_ImagingWeek)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_FlythroughDay)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ImagingWeekAem)->Unit(benchmark::kMillisecond);
 
 }  // namespace
