@@ -207,6 +207,8 @@ try {
   check(schedText.includes(firstOn), `schedule: times in ISO 8601 UTC (${firstOn}) with the browser in America/New_York`);
   await visit(p, 'od');
   check((await p.locator('[data-testid=od-error-plot] canvas').count()) === 1, 'od: error-vs-truth plot drawn');
+  const tickGap = Number(await p.getAttribute('[data-testid=od-error-plot]', 'data-min-tick-gap-px'));
+  check(tickGap >= 4, `od: time-axis labels do not overlap (smallest gap ${tickGap} px, measured in the canvas font)`);
   // Keyboard: from the top of the page, Tab reaches the navigation and Enter follows a link.
   await p.evaluate(() => { document.activeElement?.blur(); window.scrollTo(0, 0); });
   let reached = false;

@@ -65,14 +65,51 @@ export function table(caption, cols, rows, attrs = {}) {
 }
 
 // uPlot with a UTC time axis (its default is the browser's zone).
+// Tick labels are ISO 8601 UTC: "HH:MM" (or "HH:MM:SS" for spans under a few
+// minutes) with the date "MM-DD" on a second line at the first tick and
+// wherever the day changes, so a day-long span does not print the same date
+// twelve times and labels never run into each other (X_TICK_SPACE_PX is the
+// least distance uPlot keeps between ticks; a two-line label is ~45 px wide
+// in the 12 px axis font).
+const X_TICK_SPACE_PX = 70;
+export function timeTickLabels(splits) {
+  if (!splits.length) return [];
+  const step = splits.length > 1 ? splits[1] - splits[0] : 60;
+  const clock = (v) => iso(v).slice(11, step < 60 ? 19 : 16);
+  return splits.map((v, i) => {
+    const day = iso(v).slice(5, 10);
+    const newDay = i === 0 || iso(splits[i - 1]).slice(5, 10) !== day;
+    return newDay ? `${clock(v)}\n${day}` : clock(v);
+  });
+}
+// After each draw, the smallest horizontal gap in CSS px between adjacent
+// x tick labels as drawn (negative = overlap), on the plot element as
+// data-min-tick-gap-px, so the browser test checks what a reader sees.
+function recordTickGap(u, el) {
+  const ax = u.axes[0];
+  const splits = ax._splits || [], labels = ax._values || [];
+  if (splits.length < 2) { el.dataset.minTickGapPx = 'Infinity'; return; }
+  const ctx = u.ctx;
+  ctx.save();
+  ctx.font = ax.font?.[0] || '12px system-ui, -apple-system, sans-serif';
+  const pxr = ax.font?.[1] && ax.font?.[2] ? ax.font[1] / ax.font[2] : (window.devicePixelRatio || 1);  // [font, device px, CSS px]
+  const width = (s) => Math.max(...String(s).split('\n').map((line) => ctx.measureText(line).width)) / pxr;
+  let gap = Infinity;
+  for (let i = 1; i < splits.length; ++i) {
+    const x0 = u.valToPos(splits[i - 1], 'x'), x1 = u.valToPos(splits[i], 'x');
+    gap = Math.min(gap, (x1 - x0) - (width(labels[i - 1]) + width(labels[i])) / 2);
+  }
+  ctx.restore();
+  el.dataset.minTickGapPx = gap.toFixed(1);
+}
 export function timePlot(el, { title, series, data, width = 900, height = 260, yLabel }) {
   const opts = {
     title, width, height,
     tzDate: (ts) => uPlot.tzDate(new Date(ts * 1000), 'Etc/UTC'),
     scales: { x: { time: true } },
-    // Tick labels in ISO 8601 UTC ("03-20T06:00Z"), not uPlot's locale 12-hour clock.
-    axes: [{ label: 'UTC', values: (u, splits) => splits.map((v) => `${iso(v).slice(5, 16)}Z`) }, { label: yLabel }],
+    axes: [{ label: 'UTC', space: X_TICK_SPACE_PX, size: 56, values: (u, splits) => timeTickLabels(splits) }, { label: yLabel }],
     series: [{ label: 'UTC', value: (u, v) => (v === null ? '—' : iso(v)) }, ...series],
+    hooks: { draw: [(u) => recordTickGap(u, el)] },
   };
   return new uPlot(opts, data, el);
 }
