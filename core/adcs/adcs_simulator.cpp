@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "core/adcs/dipole_estimator.h"
 #include "core/attitude/rigid_body.h"
 #include "core/error.h"
 #include "core/orbit/exponential_atmosphere.h"
@@ -87,6 +88,10 @@ AdcsResult simulateAdcs(const AdcsScenario& sc, const std::vector<attitude::Refe
   std::size_t n_after = 0, in20 = 0, in10 = 0, in5 = 0;
   double t_after = 0.0;
   const double h = T / sc.substeps;
+  const bool ls_on = sc.control && sc.dipole_estimator == DipoleEstimatorKind::kLeastSquares;
+  ResidualDipoleLsEstimator ls(sc.inertia_B, std::max(1, sc.dipole_ls_window_periods), sc.dipole_ls_torque_bias,
+                               sc.dipole_ls_forgetting);
+  Eigen::Vector3d w_prev = Eigen::Vector3d::Zero(), gg_prev = Eigen::Vector3d::Zero(), m_c_prev = Eigen::Vector3d::Zero();
 
   for (std::size_t k = 0; k < env.size(); ++k) {
     const double t = static_cast<double>(k) * T;
@@ -96,6 +101,15 @@ AdcsResult simulateAdcs(const AdcsScenario& sc, const std::vector<attitude::Refe
     const Eigen::Vector3d w_BO_B = st.omega_BN_B - st.q_BN * w_ON_N;
     const attitude::Quaternion q_BO = st.q_BN * q_ON.conjugate();
     const Eigen::Vector3d B_B = st.q_BN * e.B_N;  // truth field, truth attitude ("estimator")
+
+    // Least-squares dipole regression over the period that just ended.
+    const Eigen::Vector3d gg_now = (ls_on && sc.gravity_gradient)
+                                       ? attitude::gravityGradientTorque(sc.inertia_B, st.q_BN, e.r_N, kMu)
+                                       : Eigen::Vector3d::Zero();
+    if (ls_on && k > 0) ls.addPeriod(T, w_prev, st.omega_BN_B, B_prev_B, B_B, m_c_prev, gg_prev, gg_now);
+    w_prev = st.omega_BN_B;
+    gg_prev = gg_now;
+    const bool ls_use = ls_on && t >= sc.dipole_ls_warmup_s;
 
     if (sum.detumble_time_s < 0.0 && w_BO_B.norm() < sc.detumbled_rate_radps) {
       sum.detumble_time_s = t;
@@ -117,6 +131,7 @@ AdcsResult simulateAdcs(const AdcsScenario& sc, const std::vector<attitude::Refe
       } else if (pointing) {
         tau_d = quaternionPdTorque(q_BO, w_fb, sc.pd_gains);
       }
+      if (pointing && ls_use) tau_d -= ls.torqueBias();
       if (pointing && sc.ideal_torque_pointing) {
         tau_ideal = tau_d;
       } else if (pointing) {
@@ -137,10 +152,16 @@ AdcsResult simulateAdcs(const AdcsScenario& sc, const std::vector<attitude::Refe
     }
     B_prev_B = B_B;
     if (sc.control && !(pointing && sc.ideal_torque_pointing)) {
-      if (pointing && sc.dipole_estimator_time_s > 0.0) m_hat -= (T / sc.dipole_estimator_time_s) * m_req;
-      m_req -= (pointing && sc.dipole_estimator_time_s > 0.0) ? m_hat : sc.dipole_compensation_B;
+      if (ls_on) {
+        if (ls_use) m_hat = ls.dipole();
+        m_req -= m_hat;
+      } else {
+        if (pointing && sc.dipole_estimator_time_s > 0.0) m_hat -= (T / sc.dipole_estimator_time_s) * m_req;
+        m_req -= (pointing && sc.dipole_estimator_time_s > 0.0) ? m_hat : sc.dipole_compensation_B;
+      }
     }
     const MagnetorquerCommand cmd = mtq.command(m_req);
+    m_c_prev = cmd.dipole_Am2;
 
     AdcsSample s;
     s.t_s = t;
@@ -216,7 +237,8 @@ AdcsResult simulateAdcs(const AdcsScenario& sc, const std::vector<attitude::Refe
     sum.within5_after_first_orbit = static_cast<double>(in5) / n;
   }
   sum.kinetic_energy_change_J = body.kineticEnergy(st) - ke0;
-  sum.dipole_estimate_B = m_hat;
+  sum.dipole_estimate_B = ls_on ? ls.dipole() : m_hat;
+  if (ls_on) sum.torque_bias_estimate_B = ls.torqueBias();
   return res;
 }
 

@@ -41,6 +41,10 @@
 namespace ogns::adcs {
 
 enum class DetumbleLaw : std::uint8_t { kBdot, kBangBangBdot, kGyroFeedback };
+// On-board residual-dipole estimator: kIntegral = the integral action below
+// (dipole_estimator_time_s > 0), kLeastSquares = ResidualDipoleLsEstimator
+// (core/adcs/dipole_estimator.h) on the measured rate change.
+enum class DipoleEstimatorKind : std::uint8_t { kIntegral, kLeastSquares };
 
 struct AdcsScenario {
   Eigen::Matrix3d inertia_B = Eigen::Matrix3d::Identity() * 1.7e-3;  // [kg m^2]
@@ -88,6 +92,17 @@ struct AdcsScenario {
   double dipole_estimator_time_s = 0.0;
   // Yaw-rate damping weight in the nadir-only law (1 = damp all of omega_BO).
   double pd_nadir_yaw_damping = 1.0;
+  // Least-squares residual-dipole estimate (dipole_estimator = kLeastSquares):
+  // runs from t = 0 in every mode on the estimator's rate and the measured
+  // field (gravity gradient modelled from the attitude estimate); its m_hat
+  // is subtracted from every command once t >= dipole_ls_warmup_s (and, with
+  // dipole_ls_torque_bias, the estimated constant body torque is cancelled in
+  // the PD demand before the projection).
+  DipoleEstimatorKind dipole_estimator = DipoleEstimatorKind::kIntegral;
+  int dipole_ls_window_periods = 40;     // W: periods per regression window [-]
+  double dipole_ls_warmup_s = 600.0;     // first use of the estimate [s]
+  bool dipole_ls_torque_bias = false;    // also estimate a constant body torque
+  double dipole_ls_forgetting = 1.0;     // lambda per window (1 = growing memory) [-]
 };
 
 struct AdcsSample {
@@ -116,6 +131,7 @@ struct AdcsSummary {
   double within5_after_first_orbit = 0.0;
   double control_work_J = 0.0;         // int tau_c . omega dt [J]
   Eigen::Vector3d dipole_estimate_B = Eigen::Vector3d::Zero();  // final m_hat (estimator on) [A m^2]
+  Eigen::Vector3d torque_bias_estimate_B = Eigen::Vector3d::Zero();  // final LS torque bias [N m]
   double kinetic_energy_change_J = 0.0;  // 1/2 w^T J w end - start [J]
 };
 

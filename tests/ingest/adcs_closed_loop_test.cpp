@@ -121,16 +121,31 @@ TEST(AdcsClosedLoopIntegration, NadirPointingSec73) {
       }
       std::sscanf(item.c_str(), "%lf,%lf", &t.pd_gains.k_e, &t.pd_gains.k_w);
       if (std::getenv("OGNS_ADCS_CP312")) t.aero.moving_cp_eq312a = true;
+      if (const char* c = std::getenv("OGNS_ADCS_INIT")) {  // "rx,ry,rz [rad], wx,wy,wz [deg/s]" from LVLH
+        double v[6] = {0, 0, 0, 0, 0, 0};
+        std::sscanf(c, "%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5]);
+        t.q0_BN = attitude::quaternionFromRotationVector(Eigen::Vector3d(v[0], v[1], v[2])) *
+                  lvlhAttitude(E.env[0].r_N, E.env[0].v_N);
+        t.omega0_BN_B = Eigen::Vector3d(v[3], v[4], v[5]) * kDeg;
+      }
       if (std::getenv("OGNS_ADCS_IDEAL")) t.ideal_torque_pointing = true;
       if (std::getenv("OGNS_ADCS_WBN")) t.pd_damp_inertial_rate = true;
       if (std::getenv("OGNS_ADCS_NADIR")) t.pd_nadir_only = true;
       if (const char* c = std::getenv("OGNS_ADCS_EST")) t.dipole_estimator_time_s = std::atof(c);
+      if (const char* c = std::getenv("OGNS_ADCS_LS")) {  // "window_periods,warmup_s,bias(0/1),forgetting"
+        t.dipole_estimator = DipoleEstimatorKind::kLeastSquares;
+        int bias = 0;
+        std::sscanf(c, "%d,%lf,%d,%lf", &t.dipole_ls_window_periods, &t.dipole_ls_warmup_s, &bias, &t.dipole_ls_forgetting);
+        t.dipole_ls_torque_bias = bias != 0;
+      }
       if (const char* y = std::getenv("OGNS_ADCS_YAWD")) t.pd_nadir_yaw_damping = std::atof(y);
       if (const char* c = std::getenv("OGNS_ADCS_COMP")) t.dipole_compensation_B = std::atof(c) * t.residual_dipole_B;
       const AdcsResult rr = simulateAdcs(t, E.env, E.orbital_period_s, valladoDensity);
       printPointing(item.c_str(), rr.summary);
-      std::printf("  dipole estimate %.4f %.4f %.4f mA m^2\n", 1e3 * rr.summary.dipole_estimate_B.x(),
-                  1e3 * rr.summary.dipole_estimate_B.y(), 1e3 * rr.summary.dipole_estimate_B.z());
+      std::printf("  dipole estimate %.4f %.4f %.4f mA m^2, torque bias %.3g %.3g %.3g N m\n",
+                  1e3 * rr.summary.dipole_estimate_B.x(), 1e3 * rr.summary.dipole_estimate_B.y(),
+                  1e3 * rr.summary.dipole_estimate_B.z(), rr.summary.torque_bias_estimate_B.x(),
+                  rr.summary.torque_bias_estimate_B.y(), rr.summary.torque_bias_estimate_B.z());
       if (std::getenv("OGNS_ADCS_TRACE"))
         for (std::size_t k = 0; k < rr.samples.size(); k += 600)
           std::printf("  t %6.0f  nadir %6.1f deg  att %6.1f deg  |w_BO| %.3f deg/s  P %.1f mW\n", rr.samples[k].t_s,
@@ -179,6 +194,26 @@ TEST(AdcsClosedLoopIntegration, NadirPointingSec73) {
               1e3 * sl.dipole_estimate_B.y(), 1e3 * sl.dipole_estimate_B.z());
   EXPECT_LT((sl.dipole_estimate_B - sc.residual_dipole_B).norm(), 0.02 * sc.residual_dipole_B.norm());
   EXPECT_GE(sl.within10_after_first_orbit, 0.85);
+  // (c) residual dipole unknown, estimated on board by least squares on the
+  //     rate change (core/adcs/dipole_estimator.h: 20 s windows, forgetting
+  //     0.995 per window, used from 600 s), nadir-only PD k_e 7e-8, k_w 2e-5.
+  //     Goal of issue 15 with the dipole NOT known: >= 95 % within 10 deg
+  //     after orbit 1 at <= 10.5 mW mean (measured 99.2 %, 10.06 mW), and the
+  //     estimate within 1 % of the true 5 mA m^2 (measured 0.01 %).
+  AdcsScenario lsq = sc;
+  lsq.pd_nadir_only = true;
+  lsq.pd_gains = {7e-8, 2e-5};
+  lsq.dipole_estimator = DipoleEstimatorKind::kLeastSquares;
+  lsq.dipole_ls_window_periods = 40;
+  lsq.dipole_ls_warmup_s = 600.0;
+  lsq.dipole_ls_forgetting = 0.995;
+  const AdcsSummary sq = simulateAdcs(lsq, E.env, E.orbital_period_s, valladoDensity).summary;
+  printPointing("ogns nadir-only PD 7e-8,2e-5, residual dipole by on-board least squares", sq);
+  std::printf("  LS dipole %.4f %.4f %.4f mA m^2 (true 5, 0, 0)\n", 1e3 * sq.dipole_estimate_B.x(),
+              1e3 * sq.dipole_estimate_B.y(), 1e3 * sq.dipole_estimate_B.z());
+  EXPECT_GE(sq.within10_after_first_orbit, 0.95);
+  EXPECT_LE(sq.mean_power_W, 10.5e-3);
+  EXPECT_LT((sq.dipole_estimate_B - sc.residual_dipole_B).norm(), 0.01 * sc.residual_dipole_B.norm());
   // Not reached: the seed's figures (see bench/RESULTS.md). Checked here: the
   // energy bookkeeping (mean power x span = energy; peak <= 3 coils at 0.8).
   const double span = static_cast<double>(E.env.size() - 1) * 0.5;
