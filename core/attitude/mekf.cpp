@@ -451,4 +451,51 @@ MekfResult runMekf(const std::vector<TelemetrySample>& samples, const std::vecto
   return run<6>(samples, refs, c);
 }
 
+struct MekfSequential::Impl {
+  explicit Impl(const MekfConfig& c) : cfg(c), f(cfg) {}
+  MekfConfig cfg;
+  Filter<6> f;
+  bool any = false;
+  Instant last_t;
+  AttitudeEstimate est;
+  MeasurementCounters totals;
+};
+
+MekfSequential::MekfSequential(const MekfConfig& config) {
+  if (config.estimate_css_scale || config.store_for_smoother) {
+    throw Error(ErrorCode::kInvalidArgument, "the sequential MEKF has no CSS scale states and no smoother record",
+                {.field = config.estimate_css_scale ? "estimate_css_scale" : "store_for_smoother", .expected = "false",
+                 .got = "true"});
+  }
+  impl_ = std::make_unique<Impl>(config);
+}
+MekfSequential::~MekfSequential() = default;
+MekfSequential::MekfSequential(MekfSequential&&) noexcept = default;
+MekfSequential& MekfSequential::operator=(MekfSequential&&) noexcept = default;
+
+const AttitudeEstimate& MekfSequential::step(const TelemetrySample& s, const ReferenceVectors& r) {
+  Impl& m = *impl_;
+  if (m.any && !(s.t > m.last_t)) {
+    throw Error(ErrorCode::kInvalidArgument, "sequential MEKF: samples must be in increasing time order",
+                {.field = "t", .expected = "> the previous sample's time"});
+  }
+  MeasurementCounters c;
+  if (!m.f.initialised()) {
+    if (m.f.tryInitialise(s, r) && m.cfg.q0_BN) m.f.updateAll(s, r, c);
+  } else {
+    m.f.propagate((s.t - m.last_t).toSeconds());
+    m.f.updateAll(s, r, c);
+  }
+  m.f.setGyro(s.omega_meas_B);
+  m.est = AttitudeEstimate{};
+  m.f.estimate(s, m.est);
+  m.est.counts = c;
+  m.totals += c;
+  m.last_t = s.t;
+  m.any = true;
+  return m.est;
+}
+
+const MeasurementCounters& MekfSequential::totals() const { return impl_->totals; }
+
 }  // namespace ogns::attitude

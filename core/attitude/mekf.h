@@ -38,6 +38,7 @@
 // CSS vector) by the SVD Wahba solution; samples before it are returned with
 // valid = false.
 
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -153,5 +154,29 @@ struct MekfResult {
 // more than 6 sensors.
 MekfResult runMekf(const std::vector<TelemetrySample>& samples, const std::vector<ReferenceVectors>& refs,
                    const MekfConfig& config);
+
+// The same filter one sample at a time, for an estimator in a control loop
+// (core/adcs/adcs_simulator.h): step() does exactly what runMekf does for
+// sample k (initialise when possible, else propagate with the previous
+// sample's gyro, then the measurement updates) and returns that sample's
+// estimate. No CSS scale states and no smoother record (Error
+// kInvalidArgument if the configuration asks for them); samples must come in
+// increasing time order (Error kInvalidArgument naming "t" otherwise).
+class MekfSequential {
+ public:
+  explicit MekfSequential(const MekfConfig& config);
+  ~MekfSequential();
+  MekfSequential(MekfSequential&&) noexcept;
+  MekfSequential& operator=(MekfSequential&&) noexcept;
+  MekfSequential(const MekfSequential&) = delete;
+  MekfSequential& operator=(const MekfSequential&) = delete;
+
+  const AttitudeEstimate& step(const TelemetrySample& sample, const ReferenceVectors& ref);
+  const MeasurementCounters& totals() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace ogns::attitude
