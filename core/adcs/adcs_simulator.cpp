@@ -8,6 +8,7 @@
 #include "core/attitude/rigid_body.h"
 #include "core/error.h"
 #include "core/orbit/exponential_atmosphere.h"
+#include "core/sim/sim_random.h"
 
 namespace ogns::adcs {
 
@@ -93,6 +94,25 @@ AdcsResult simulateAdcs(const AdcsScenario& sc, const std::vector<attitude::Refe
                                sc.dipole_ls_forgetting);
   Eigen::Vector3d w_prev = Eigen::Vector3d::Zero(), gg_prev = Eigen::Vector3d::Zero(), m_c_prev = Eigen::Vector3d::Zero();
 
+  // Sensors and the MEKF (estimator kMekf).
+  const bool mekf_on = sc.estimator == AttitudeEstimatorKind::kMekf;
+  std::optional<attitude::MekfSequential> mekf;
+  const AdcsSensors& sen = sc.sensors;
+  sim::SimRandom rng_gyro(sen.seed, sim::SimStream::kGyroNoise), rng_bias(sen.seed, sim::SimStream::kGyroBias),
+      rng_mag(sen.seed, sim::SimStream::kMagnetometerNoise);
+  std::vector<sim::SimRandom> rng_css;
+  const attitude::GyroDiscreteNoise gyro_noise = attitude::gyroDiscreteNoise(sen.gyro, T);
+  Eigen::Vector3d beta = sen.gyro.bias0_B;
+  if (mekf_on) {
+    mekf.emplace(sc.mekf ? *sc.mekf : attitude::MekfConfig::fromSensorModels(sen.css, sen.magnetometer, sen.gyro));
+    for (std::size_t j = 0; j < sen.css.size(); ++j) rng_css.emplace_back(sen.seed, sim::SimStream::kCssNoise, j);
+    sum.estimator = "MEKF in the loop (core/attitude/mekf.h, sequential) on simulated magnetometer, gyro and " +
+                    std::to_string(sen.css.size()) + " coarse sun sensors";
+    sum.estimator_valid_from_s = -1.0;
+  }
+  auto normal3 = [](sim::SimRandom& g) { return Eigen::Vector3d(g.normal(), g.normal(), g.normal()); };
+  double est_err2 = 0.0, est_err_max = 0.0;
+
   for (std::size_t k = 0; k < env.size(); ++k) {
     const double t = static_cast<double>(k) * T;
     const attitude::ReferenceVectors& e = env[k];
@@ -100,14 +120,46 @@ AdcsResult simulateAdcs(const AdcsScenario& sc, const std::vector<attitude::Refe
     const Eigen::Vector3d w_ON_N = lvlhRateN(e.r_N, e.v_N);
     const Eigen::Vector3d w_BO_B = st.omega_BN_B - st.q_BN * w_ON_N;
     const attitude::Quaternion q_BO = st.q_BN * q_ON.conjugate();
-    const Eigen::Vector3d B_B = st.q_BN * e.B_N;  // truth field, truth attitude ("estimator")
+    const Eigen::Vector3d B_B = st.q_BN * e.B_N;  // truth field in B
+
+    // --- sensors and estimator: what the flight code sees ---------------------
+    Eigen::Vector3d B_c = B_B, w_hat = st.omega_BN_B;  // field [T], rate omega_BN_B [rad/s]
+    Eigen::Vector3d w_gyro = st.omega_BN_B;             // the rate the dipole regression differences [rad/s]
+    attitude::Quaternion q_hat = st.q_BN;
+    bool att_ok = true;
+    if (mekf_on) {
+      attitude::TelemetrySample ts;
+      ts.t = e.t;
+      const Eigen::Vector3d beta1 = beta + gyro_noise.bias_step_sigma * normal3(rng_bias);
+      ts.omega_meas_B = Eigen::Vector3d(sen.gyro.G * st.omega_BN_B + 0.5 * (beta + beta1) +
+                                        gyro_noise.rate_sigma * normal3(rng_gyro));
+      beta = beta1;
+      ts.B_meas_B = Eigen::Vector3d(sen.magnetometer.G * B_B + sen.magnetometer.bias_B +
+                                    sen.magnetometer.noise_sigma_T * normal3(rng_mag));
+      const Eigen::Vector3d s_B = st.q_BN * e.s_sun_N;
+      for (std::size_t j = 0; j < sen.css.size(); ++j)
+        ts.css.emplace_back(attitude::cssReading(sen.css[j], s_B, e.sunlit_fraction, 0.0, rng_css[j].normal()));
+      const attitude::AttitudeEstimate& a = mekf->step(ts, e);
+      B_c = *ts.B_meas_B;
+      att_ok = a.valid;
+      q_hat = a.q_BN;
+      w_hat = (a.valid && a.omega_B) ? *a.omega_B : *ts.omega_meas_B;
+      // The regression takes the raw gyro: its bias drifts by ~1e-6 rad/s
+      // over a window, while the filter's bias estimate moves by far more
+      // while it converges, which would enter J dOmega directly.
+      w_gyro = *ts.omega_meas_B;
+      if (att_ok && sum.estimator_valid_from_s < 0.0) sum.estimator_valid_from_s = t;
+    }
+    const double est_err = att_ok ? attitude::errorAngle(st.q_BN, q_hat) : 0.0;
+    const Eigen::Vector3d w_BO_hat = att_ok ? Eigen::Vector3d(w_hat - q_hat * w_ON_N) : w_hat;
+    const attitude::Quaternion q_BO_hat = q_hat * q_ON.conjugate();
 
     // Least-squares dipole regression over the period that just ended.
-    const Eigen::Vector3d gg_now = (ls_on && sc.gravity_gradient)
-                                       ? attitude::gravityGradientTorque(sc.inertia_B, st.q_BN, e.r_N, kMu)
+    const Eigen::Vector3d gg_now = (ls_on && sc.gravity_gradient && att_ok)
+                                       ? attitude::gravityGradientTorque(sc.inertia_B, q_hat, e.r_N, kMu)
                                        : Eigen::Vector3d::Zero();
-    if (ls_on && k > 0) ls.addPeriod(T, w_prev, st.omega_BN_B, B_prev_B, B_B, m_c_prev, gg_prev, gg_now);
-    w_prev = st.omega_BN_B;
+    if (ls_on && k > 0) ls.addPeriod(T, w_prev, w_gyro, B_prev_B, B_c, m_c_prev, gg_prev, gg_now);
+    w_prev = w_gyro;
     gg_prev = gg_now;
     const bool ls_use = ls_on && t >= sc.dipole_ls_warmup_s;
 
@@ -115,30 +167,35 @@ AdcsResult simulateAdcs(const AdcsScenario& sc, const std::vector<attitude::Refe
       sum.detumble_time_s = t;
       sum.detumble_energy_J = energy;
     }
-    if (!pointing && sc.pointing && w_BO_B.norm() < sc.pointing_switch_rate_radps) pointing = true;
+    if (!pointing && sc.pointing && w_BO_hat.norm() < sc.pointing_switch_rate_radps) pointing = true;
     if (pointing && sum.switch_time_s < 0.0) sum.switch_time_s = t;
 
     Eigen::Vector3d m_req = Eigen::Vector3d::Zero();
     Eigen::Vector3d tau_ideal = Eigen::Vector3d::Zero();
     if (sc.control) {
-      const Eigen::Vector3d w_fb = sc.pd_damp_inertial_rate ? Eigen::Vector3d(st.omega_BN_B) : w_BO_B;
+      const Eigen::Vector3d w_fb = sc.pd_damp_inertial_rate ? w_hat : w_BO_hat;
       Eigen::Vector3d tau_d = Eigen::Vector3d::Zero();
-      if (pointing && sc.pd_nadir_only) {
-        const Eigen::Vector3d n_B = st.q_BN * (-e.r_N.normalized());
+      if (pointing && !att_ok) {
+        tau_d = -sc.pd_gains.k_w * w_hat;  // no attitude yet: damp the measured rate
+      } else if (pointing && sc.pd_nadir_only) {
+        const Eigen::Vector3d n_B = q_hat * (-e.r_N.normalized());
         Eigen::Vector3d w = w_fb;
         w.z() *= sc.pd_nadir_yaw_damping;
-        tau_d = sc.pd_gains.k_e * 0.5 * Eigen::Vector3d::UnitZ().cross(n_B) - sc.pd_gains.k_w * w;
+        Eigen::Vector3d err = 0.5 * Eigen::Vector3d::UnitZ().cross(n_B);
+        const double sn = 2.0 * err.norm();
+        if (sc.pd_nadir_angle_error && sn > 1e-12) err *= std::atan2(sn, n_B.z()) / sn;
+        tau_d = sc.pd_gains.k_e * err - sc.pd_gains.k_w * w;
       } else if (pointing) {
-        tau_d = quaternionPdTorque(q_BO, w_fb, sc.pd_gains);
+        tau_d = quaternionPdTorque(q_BO_hat, w_fb, sc.pd_gains);
       }
       if (pointing && ls_use) tau_d -= ls.torqueBias();
       if (pointing && sc.ideal_torque_pointing) {
         tau_ideal = tau_d;
       } else if (pointing) {
-        const double b2 = B_B.squaredNorm();
-        m_req = b2 > 0.0 ? Eigen::Vector3d(B_B.cross(tau_d) / b2) : Eigen::Vector3d::Zero();
+        const double b2 = B_c.squaredNorm();
+        m_req = b2 > 0.0 ? Eigen::Vector3d(B_c.cross(tau_d) / b2) : Eigen::Vector3d::Zero();
       } else {
-        const Eigen::Vector3d dB = k == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d((B_B - B_prev_B) / T);
+        const Eigen::Vector3d dB = k == 0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d((B_c - B_prev_B) / T);
         switch (sc.detumble_law) {
           case DetumbleLaw::kBdot: m_req = bdotDipole(dB, sc.detumble_gains.bdot_gain, m_max); break;
           case DetumbleLaw::kBangBangBdot:
@@ -146,11 +203,11 @@ AdcsResult simulateAdcs(const AdcsScenario& sc, const std::vector<attitude::Refe
                         ? bangBangBdotDipoleNormalized(dB, sc.detumble_gains.bangbang_duty, m_max)
                         : bangBangBdotDipole(dB, sc.detumble_gains.bangbang_duty, m_max);
             break;
-          case DetumbleLaw::kGyroFeedback: m_req = gyroFeedbackDipole(st.omega_BN_B, B_B, sc.detumble_gains.gyro_gain, m_max); break;
+          case DetumbleLaw::kGyroFeedback: m_req = gyroFeedbackDipole(w_hat, B_c, sc.detumble_gains.gyro_gain, m_max); break;
         }
       }
     }
-    B_prev_B = B_B;
+    B_prev_B = B_c;
     if (sc.control && !(pointing && sc.ideal_torque_pointing)) {
       if (ls_on) {
         if (ls_use) m_hat = ls.dipole();
@@ -173,6 +230,8 @@ AdcsResult simulateAdcs(const AdcsScenario& sc, const std::vector<attitude::Refe
     s.duty = cmd.duty;
     s.power_W = cmd.power_W;
     s.pointing_mode = pointing;
+    s.estimate_valid = att_ok;
+    s.estimate_error_rad = est_err;
     res.samples.push_back(s);
 
     if (k + 1 == env.size()) break;
@@ -186,6 +245,8 @@ AdcsResult simulateAdcs(const AdcsScenario& sc, const std::vector<attitude::Refe
       in20 += deg < 20.0;
       in10 += deg < 10.0;
       in5 += deg < 5.0;
+      est_err2 += est_err * est_err;
+      est_err_max = std::max(est_err_max, est_err);
     }
 
     // --- dynamics over the period -------------------------------------------
@@ -235,10 +296,13 @@ AdcsResult simulateAdcs(const AdcsScenario& sc, const std::vector<attitude::Refe
     sum.within20_after_first_orbit = static_cast<double>(in20) / n;
     sum.within10_after_first_orbit = static_cast<double>(in10) / n;
     sum.within5_after_first_orbit = static_cast<double>(in5) / n;
+    sum.estimate_error_rms_after_first_orbit_rad = std::sqrt(est_err2 / n);
+    sum.estimate_error_max_after_first_orbit_rad = est_err_max;
   }
   sum.kinetic_energy_change_J = body.kineticEnergy(st) - ke0;
   sum.dipole_estimate_B = ls_on ? ls.dipole() : m_hat;
   if (ls_on) sum.torque_bias_estimate_B = ls.torqueBias();
+  if (mekf) sum.estimator_counts = mekf->totals();
   return res;
 }
 

@@ -27,6 +27,7 @@
 // (the B-dot energy test).
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,8 +36,10 @@
 #include "core/adcs/controllers.h"
 #include "core/adcs/disturbance_torques.h"
 #include "core/adcs/magnetorquer.h"
+#include "core/attitude/mekf.h"
 #include "core/attitude/quaternion.h"
 #include "core/attitude/reference_vectors.h"
+#include "core/attitude/sensor_models.h"
 
 namespace ogns::adcs {
 
@@ -45,6 +48,25 @@ enum class DetumbleLaw : std::uint8_t { kBdot, kBangBangBdot, kGyroFeedback };
 // (dipole_estimator_time_s > 0), kLeastSquares = ResidualDipoleLsEstimator
 // (core/adcs/dipole_estimator.h) on the measured rate change.
 enum class DipoleEstimatorKind : std::uint8_t { kIntegral, kLeastSquares };
+// What the flight code sees: kTruth = the true attitude, rate and field (no
+// estimator); kMekf = simulated sensors (AdcsSensors) read every control
+// period into core/attitude/mekf.h's filter (MekfSequential), whose attitude
+// and bias-corrected rate, with the magnetometer's field, drive the
+// controllers and the dipole estimator.
+enum class AttitudeEstimatorKind : std::uint8_t { kTruth, kMekf };
+
+// Sensors sampled at every control period (sensor_models.h; seed 001's
+// ISTsat-1 set by default: HMC5983 200 nT, MPU-9250 gyro, five photodiodes
+// with the 70 deg / 34 % threshold). Not modelled: the magnetorquers' own
+// field at the magnetometer (flight code reads it with the coils off), Earth
+// albedo on the CSS, an on-board field-model error (the MEKF's reference is
+// the same IGRF as the truth).
+struct AdcsSensors {
+  attitude::MagnetometerModel magnetometer = attitude::istsat1Magnetometer();
+  attitude::GyroModel gyro = attitude::istsat1Gyro();
+  std::vector<attitude::CoarseSunSensor> css = attitude::istsat1CoarseSunSensors();
+  std::uint64_t seed = 1;  // core/sim/sim_random.h streams (gyro, gyro bias, magnetometer, CSS j)
+};
 
 struct AdcsScenario {
   Eigen::Matrix3d inertia_B = Eigen::Matrix3d::Identity() * 1.7e-3;  // [kg m^2]
@@ -90,6 +112,11 @@ struct AdcsScenario {
   // m_pd ~ -(m_r - m_hat) perpendicular to B; as B turns over the orbit every
   // component is seen, so m_hat -> m_r (integral action on the dipole) [s].
   double dipole_estimator_time_s = 0.0;
+  // Nadir-only law with e = (z_B x n_B)/|z_B x n_B| * angle / 2 (angle the
+  // nadir error [rad]) instead of sin(angle) / 2: the same near nadir, but the
+  // restoring torque grows up to the upside-down attitude instead of vanishing
+  // there (faster acquisition from large errors).
+  bool pd_nadir_angle_error = false;
   // Yaw-rate damping weight in the nadir-only law (1 = damp all of omega_BO).
   double pd_nadir_yaw_damping = 1.0;
   // Least-squares residual-dipole estimate (dipole_estimator = kLeastSquares):
@@ -103,6 +130,13 @@ struct AdcsScenario {
   double dipole_ls_warmup_s = 600.0;     // first use of the estimate [s]
   bool dipole_ls_torque_bias = false;    // also estimate a constant body torque
   double dipole_ls_forgetting = 1.0;     // lambda per window (1 = growing memory) [-]
+
+  AttitudeEstimatorKind estimator = AttitudeEstimatorKind::kTruth;
+  AdcsSensors sensors;                   // read when estimator == kMekf
+  // Filter settings; absent: MekfConfig::fromSensorModels(sensors) (no q0:
+  // single-frame start at the first sample with the field and >= 2 lit faces).
+  // Until the filter is initialised the pointing law damps the measured rate only.
+  std::optional<attitude::MekfConfig> mekf;
 };
 
 struct AdcsSample {
@@ -115,10 +149,16 @@ struct AdcsSample {
   Eigen::Vector3d duty;
   double power_W = 0.0;
   bool pointing_mode = false;
+  bool estimate_valid = true;         // the estimator had an attitude (truth: always)
+  double estimate_error_rad = 0.0;    // error angle of the attitude estimate vs truth [rad]
 };
 
 struct AdcsSummary {
   std::string estimator = "truth attitude and rate (no estimator in the loop)";
+  double estimator_valid_from_s = 0.0;       // first time with an attitude estimate (-1: never)
+  double estimate_error_rms_after_first_orbit_rad = 0.0;  // RMS of estimate_error_rad [rad]
+  double estimate_error_max_after_first_orbit_rad = 0.0;  // [rad]
+  attitude::MeasurementCounters estimator_counts;          // MEKF measurement counters (kMekf)
   double detumble_time_s = -1.0;       // first time |omega_BO| < detumbled_rate (-1: never)
   double detumble_energy_J = 0.0;      // electrical energy used until then [J]
   double switch_time_s = -1.0;         // first time in pointing mode

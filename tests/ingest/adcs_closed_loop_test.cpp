@@ -121,6 +121,15 @@ TEST(AdcsClosedLoopIntegration, NadirPointingSec73) {
       }
       std::sscanf(item.c_str(), "%lf,%lf", &t.pd_gains.k_e, &t.pd_gains.k_w);
       if (std::getenv("OGNS_ADCS_CP312")) t.aero.moving_cp_eq312a = true;
+      if (const char* m = std::getenv("OGNS_ADCS_MEKF")) {  // 1: single-frame start; 2: started at the true q0
+        t.estimator = AttitudeEstimatorKind::kMekf;
+        if (std::atoi(m) == 2) {
+          attitude::MekfConfig mc = attitude::MekfConfig::fromSensorModels(t.sensors.css, t.sensors.magnetometer, t.sensors.gyro);
+          mc.q0_BN = t.q0_BN;
+          mc.P0_att_sigma_rad = 0.02;
+          t.mekf = mc;
+        }
+      }
       if (const char* c = std::getenv("OGNS_ADCS_INIT")) {  // "rx,ry,rz [rad], wx,wy,wz [deg/s]" from LVLH
         double v[6] = {0, 0, 0, 0, 0, 0};
         std::sscanf(c, "%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5]);
@@ -131,6 +140,7 @@ TEST(AdcsClosedLoopIntegration, NadirPointingSec73) {
       if (std::getenv("OGNS_ADCS_IDEAL")) t.ideal_torque_pointing = true;
       if (std::getenv("OGNS_ADCS_WBN")) t.pd_damp_inertial_rate = true;
       if (std::getenv("OGNS_ADCS_NADIR")) t.pd_nadir_only = true;
+      if (std::getenv("OGNS_ADCS_ANGLE")) t.pd_nadir_angle_error = true;
       if (const char* c = std::getenv("OGNS_ADCS_EST")) t.dipole_estimator_time_s = std::atof(c);
       if (const char* c = std::getenv("OGNS_ADCS_LS")) {  // "window_periods,warmup_s,bias(0/1),forgetting"
         t.dipole_estimator = DipoleEstimatorKind::kLeastSquares;
@@ -142,6 +152,9 @@ TEST(AdcsClosedLoopIntegration, NadirPointingSec73) {
       if (const char* c = std::getenv("OGNS_ADCS_COMP")) t.dipole_compensation_B = std::atof(c) * t.residual_dipole_B;
       const AdcsResult rr = simulateAdcs(t, E.env, E.orbital_period_s, valladoDensity);
       printPointing(item.c_str(), rr.summary);
+      std::printf("  estimate error after orbit 1: rms %.3f deg, max %.2f deg; valid from %.1f s\n",
+                  rr.summary.estimate_error_rms_after_first_orbit_rad / kDeg,
+                  rr.summary.estimate_error_max_after_first_orbit_rad / kDeg, rr.summary.estimator_valid_from_s);
       std::printf("  dipole estimate %.4f %.4f %.4f mA m^2, torque bias %.3g %.3g %.3g N m\n",
                   1e3 * rr.summary.dipole_estimate_B.x(), 1e3 * rr.summary.dipole_estimate_B.y(),
                   1e3 * rr.summary.dipole_estimate_B.z(), rr.summary.torque_bias_estimate_B.x(),
@@ -214,6 +227,36 @@ TEST(AdcsClosedLoopIntegration, NadirPointingSec73) {
   EXPECT_GE(sq.within10_after_first_orbit, 0.95);
   EXPECT_LE(sq.mean_power_W, 10.5e-3);
   EXPECT_LT((sq.dipole_estimate_B - sc.residual_dipole_B).norm(), 0.01 * sc.residual_dipole_B.norm());
+  // (d) the same with the estimator in the loop: simulated ISTsat-1 sensors
+  //     (200 nT magnetometer, MPU-9250 gyro, five photodiodes) into the
+  //     sequential MEKF, single-frame start. The run starts in eclipse, so the
+  //     filter initialises only at sunrise (~1950 s) and the PD only damps
+  //     the rate until then; acquisition then takes most of an orbit.
+  //     Measured 91.6 % within 10 deg, attitude estimate error 0.39 deg RMS
+  //     after orbit 1; asserted >= 88 % and < 1 deg RMS. With the filter
+  //     started at t = 0 (an attitude handed over, q0 within ~1 deg) the same
+  //     loop holds 98.9 %: asserted >= 95 %, <= 10.5 mW.
+  AdcsScenario mk = lsq;
+  mk.estimator = AttitudeEstimatorKind::kMekf;
+  const AdcsSummary sm = simulateAdcs(mk, E.env, E.orbital_period_s, valladoDensity).summary;
+  printPointing("same, MEKF single-frame start", sm);
+  std::printf("  sunlit fraction at t = 0: %.2f; MEKF valid from %.1f s; estimate error after orbit 1 rms %.3f deg, max %.2f deg; "
+              "mag used %d, CSS used %d\n",
+              E.env[0].sunlit_fraction, sm.estimator_valid_from_s, sm.estimate_error_rms_after_first_orbit_rad / kDeg,
+              sm.estimate_error_max_after_first_orbit_rad / kDeg, sm.estimator_counts.mag_used, sm.estimator_counts.css_used);
+  EXPECT_NE(sm.estimator.find("MEKF"), std::string::npos);
+  EXPECT_GT(sm.estimator_valid_from_s, 0.0);
+  EXPECT_GE(sm.within10_after_first_orbit, 0.88);
+  EXPECT_LE(sm.mean_power_W, 10.5e-3);
+  EXPECT_LT(sm.estimate_error_rms_after_first_orbit_rad, 1.0 * kDeg);
+  AdcsScenario mk0 = mk;
+  mk0.mekf = attitude::MekfConfig::fromSensorModels(mk.sensors.css, mk.sensors.magnetometer, mk.sensors.gyro);
+  mk0.mekf->q0_BN = mk.q0_BN;
+  mk0.mekf->P0_att_sigma_rad = 0.02;
+  const AdcsSummary sm0 = simulateAdcs(mk0, E.env, E.orbital_period_s, valladoDensity).summary;
+  printPointing("same, MEKF started at t = 0 from the true q0", sm0);
+  EXPECT_GE(sm0.within10_after_first_orbit, 0.95);
+  EXPECT_LE(sm0.mean_power_W, 10.5e-3);
   // Not reached: the seed's figures (see bench/RESULTS.md). Checked here: the
   // energy bookkeeping (mean power x span = energy; peak <= 3 coils at 0.8).
   const double span = static_cast<double>(E.env.size() - 1) * 0.5;
