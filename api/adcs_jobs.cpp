@@ -4,10 +4,12 @@
 // unchanged in behaviour and messages.
 #include "api/adcs_jobs.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -16,7 +18,10 @@
 #include "core/error.h"
 #include "core/sim/attitude_scenario.h"
 #include "ingest/igrf_coefficients_reader.h"
+#include "storage/file_store.h"
 #include "storage/sha256.h"
+
+#include <zlib.h>
 
 namespace ogns::api {
 namespace {
@@ -188,7 +193,55 @@ AdcsSimPlan parseAdcsScenario(const nlohmann::json& root, const std::string& fil
     pd.finish();
     sc.dipole_compensation_B = c.vec3("dipole_compensation_Am2", -10.0, 10.0, false, Eigen::Vector3d::Zero());
     sc.dipole_estimator_time_s = c.num("dipole_estimator_time_s", 0.0, 1e6, false, 0.0);
+    sc.dipole_estimator = c.choice("dipole_estimator", {"integral", "least_squares"}, "integral") == "least_squares"
+                              ? adcs::DipoleEstimatorKind::kLeastSquares
+                              : adcs::DipoleEstimatorKind::kIntegral;
+    Obj ls = c.sub("dipole_ls", false);
+    sc.dipole_ls_window_periods = static_cast<int>(ls.num("window_periods", 1.0, 10000.0, false, 40.0));
+    sc.dipole_ls_warmup_s = ls.num("warmup_s", 0.0, 1e6, false, 600.0);
+    sc.dipole_ls_forgetting = ls.num("forgetting", 0.0, 1.0, true, 0.995);
+    sc.dipole_ls_torque_bias = ls.boolean("torque_bias", false);
+    ls.finish();
+    if (sc.dipole_estimator != adcs::DipoleEstimatorKind::kLeastSquares && c.has("dipole_ls"))
+      c.fail("dipole_ls", "given without dipole_estimator \"least_squares\"", "dipole_estimator: \"least_squares\"", "integral");
     c.finish();
+  }
+  {
+    // Sensors and the estimator in the loop (default: the MEKF when sensors are configured).
+    const bool has_sensors = top.has("sensors");
+    Obj se = top.sub("sensors", false);
+    Obj mg = se.sub("magnetometer", false);
+    sc.sensors.magnetometer.noise_sigma_T = mg.num("noise_nT", 0.0, 1e5, false, 200.0) * 1e-9;
+    sc.sensors.magnetometer.bias_B = mg.vec3("bias_nT", -1e5, 1e5, false, Eigen::Vector3d::Zero()) * 1e-9;
+    mg.finish();
+    Obj gy = se.sub("gyro", false);
+    sc.sensors.gyro.sigma_arw = gy.num("arw_deg_per_rts", 0.0, 10.0, false, 0.01) * kDeg;
+    sc.sensors.gyro.sigma_rrw = gy.num("rrw_deg_per_s15", 0.0, 1.0, false, 3.17e-5) * kDeg;
+    sc.sensors.gyro.bias0_B = gy.vec3("bias_degps", -10.0, 10.0, false, Eigen::Vector3d::Zero()) * kDeg;
+    gy.finish();
+    const std::string css = se.choice("sun_sensors", {"istsat1", "none"}, "istsat1");
+    sc.sensors.css = css == "none" ? std::vector<attitude::CoarseSunSensor>{} : attitude::istsat1CoarseSunSensors();
+    const double css_noise = se.num("css_noise", 0.0, 1.0, false, 1e-3);
+    for (auto& cs : sc.sensors.css) cs.noise_sigma = css_noise;
+    sc.sensors.seed = static_cast<std::uint64_t>(se.num("seed", 0.0, 9007199254740992.0, false, 1.0));
+    se.finish();
+    const std::string est = top.choice("estimator", {"truth", "mekf"}, has_sensors ? "mekf" : "truth");
+    sc.estimator = est == "mekf" ? adcs::AttitudeEstimatorKind::kMekf : adcs::AttitudeEstimatorKind::kTruth;
+    if (est == "truth" && has_sensors)
+      top.fail("sensors", "sensors given with estimator \"truth\" (they would not be read)", "estimator: \"mekf\"", "truth");
+    Obj mk = top.sub("mekf", false);
+    const bool start_true = mk.choice("start", {"single_frame", "true_attitude"}, "single_frame") == "true_attitude";
+    const double sig0 = mk.num("initial_sigma_deg", 0.0, 180.0, true, start_true ? 1.0 : 20.0) * kDeg;
+    mk.finish();
+    if (est == "truth" && top.has("mekf"))
+      top.fail("mekf", "mekf options given with estimator \"truth\"", "estimator: \"mekf\"", "truth");
+    if (sc.estimator == adcs::AttitudeEstimatorKind::kMekf) {
+      attitude::MekfConfig cfg =
+          attitude::MekfConfig::fromSensorModels(sc.sensors.css, sc.sensors.magnetometer, sc.sensors.gyro);
+      cfg.P0_att_sigma_rad = sig0;
+      sc.mekf = cfg;
+      p.mekf_start_true = start_true;
+    }
   }
   {
     Obj d = top.sub("disturbances", false);
@@ -218,17 +271,27 @@ AdcsSimRun runAdcsSimulation(AdcsSimPlan& p, const std::string& igrf_path) {
   const int factor = static_cast<int>(std::lround(p.env_step_s / p.sc.control_period_s));
   const std::vector<attitude::ReferenceVectors> env = adcs::interpolateEnvironment(s.reference, factor);
   p.sc.q0_BN = attitude::quaternionFromRotationVector(p.rotvec0) * adcs::lvlhAttitude(env[0].r_N, env[0].v_N);
-  return AdcsSimRun{adcs::simulateAdcs(p.sc, env, s.orbital_period_s, adcs::valladoDensity), s.orbital_period_s};
+  if (p.mekf_start_true && p.sc.mekf) p.sc.mekf->q0_BN = p.sc.q0_BN;
+  return AdcsSimRun{adcs::simulateAdcs(p.sc, env, s.orbital_period_s, adcs::valladoDensity), s.orbital_period_s,
+                    env[0].t.gpsSeconds()};
+}
+
+std::vector<std::string> adcsSimCsvColumns() {
+  return {"t_s", "qw", "qx", "qy", "qz", "wx_degps", "wy_degps", "wz_degps", "w_BO_degps", "nadir_error_deg", "power_mW",
+          "pointing", "estimate_valid", "estimate_error_deg"};
 }
 
 void writeAdcsSimCsv(std::ostream& c, const adcs::AdcsResult& r, int every) {
-  c << "t_s,qw,qx,qy,qz,wx_degps,wy_degps,wz_degps,w_BO_degps,nadir_error_deg,power_mW,pointing\n";
-  char b[256];
+  const std::vector<std::string> cols = adcsSimCsvColumns();
+  for (std::size_t i = 0; i < cols.size(); ++i) c << (i ? "," : "") << cols[i];
+  c << "\n";
+  char b[320];
   for (std::size_t k = 0; k < r.samples.size(); k += static_cast<std::size_t>(every)) {
     const auto& x = r.samples[k];
-    std::snprintf(b, sizeof b, "%.1f,%.9f,%.9f,%.9f,%.9f,%.6f,%.6f,%.6f,%.6f,%.4f,%.4f,%d\n", x.t_s, x.q_BN.w(), x.q_BN.x(),
-                  x.q_BN.y(), x.q_BN.z(), x.omega_BN_B.x() / kDeg, x.omega_BN_B.y() / kDeg, x.omega_BN_B.z() / kDeg,
-                  x.omega_BO_B.norm() / kDeg, x.nadir_error_rad / kDeg, 1e3 * x.power_W, x.pointing_mode ? 1 : 0);
+    std::snprintf(b, sizeof b, "%.1f,%.9f,%.9f,%.9f,%.9f,%.6f,%.6f,%.6f,%.6f,%.4f,%.4f,%d,%d,%.4f\n", x.t_s, x.q_BN.w(),
+                  x.q_BN.x(), x.q_BN.y(), x.q_BN.z(), x.omega_BN_B.x() / kDeg, x.omega_BN_B.y() / kDeg,
+                  x.omega_BN_B.z() / kDeg, x.omega_BO_B.norm() / kDeg, x.nadir_error_rad / kDeg, 1e3 * x.power_W,
+                  x.pointing_mode ? 1 : 0, x.estimate_valid ? 1 : 0, x.estimate_error_rad / kDeg);
     c << b;
   }
 }
@@ -239,6 +302,17 @@ nlohmann::ordered_json adcsSimSummary(const AdcsSimPlan& p, const AdcsSimRun& ru
   nlohmann::ordered_json j;
   j["scenario"] = scenario_name;
   j["estimator"] = m.estimator;
+  j["estimator_kind"] = p.sc.estimator == adcs::AttitudeEstimatorKind::kMekf ? "mekf" : "truth";
+  if (p.sc.estimator == adcs::AttitudeEstimatorKind::kMekf) {
+    j["mekf_start"] = p.mekf_start_true ? "true_attitude" : "single_frame";
+    j["estimator_valid_from_s"] = m.estimator_valid_from_s;
+    j["estimate_error_rms_after_first_orbit_deg"] = m.estimate_error_rms_after_first_orbit_rad / kDeg;
+    j["estimate_error_max_after_first_orbit_deg"] = m.estimate_error_max_after_first_orbit_rad / kDeg;
+    j["estimator_measurements"] = {{"magnetometer_used", m.estimator_counts.mag_used},
+                                   {"magnetometer_rejected", m.estimator_counts.mag_rejected},
+                                   {"css_used", m.estimator_counts.css_used},
+                                   {"css_rejected", m.estimator_counts.css_rejected}};
+  }
   j["orbit"] = {{"elements", "seed 001 Table 7.1 ISS orbit, epoch 2025-03-04"}, {"inclination_deg", p.inclination_rad / kDeg},
                 {"orbital_period_s", run.orbital_period_s}};
   j["environment"] = {{"field", "IGRF-14 degree 13"}, {"table_step_s", p.env_step_s}, {"interpolated_to_s", p.sc.control_period_s}};
@@ -253,7 +327,12 @@ nlohmann::ordered_json adcsSimSummary(const AdcsSimPlan& p, const AdcsSimRun& ru
   j["within_20deg_after_first_orbit"] = m.within20_after_first_orbit;
   j["within_10deg_after_first_orbit"] = m.within10_after_first_orbit;
   j["within_5deg_after_first_orbit"] = m.within5_after_first_orbit;
+  j["dipole_estimator"] = p.sc.dipole_estimator == adcs::DipoleEstimatorKind::kLeastSquares ? "least_squares"
+                          : p.sc.dipole_estimator_time_s > 0.0                              ? "integral"
+                                                                                            : "none";
   j["dipole_estimate_Am2"] = {m.dipole_estimate_B.x(), m.dipole_estimate_B.y(), m.dipole_estimate_B.z()};
+  if (p.sc.dipole_estimator == adcs::DipoleEstimatorKind::kLeastSquares && p.sc.dipole_ls_torque_bias)
+    j["torque_bias_estimate_Nm"] = {m.torque_bias_estimate_B.x(), m.torque_bias_estimate_B.y(), m.torque_bias_estimate_B.z()};
   j["final_nadir_error_deg"] = r.samples.back().nadir_error_rad / kDeg;
   j["final_rate_BO_degps"] = r.samples.back().omega_BO_B.norm() / kDeg;
   return j;
@@ -352,13 +431,85 @@ std::string adcsIgrfPath() {
   return "../shared/data/igrf/igrf14coeffs.txt";
 }
 
+namespace {
+
+// gzip (RFC 1952) of a byte string, zlib level 6.
+std::string gzipBytes(const std::string& in) {
+  z_stream zs{};
+  if (deflateInit2(&zs, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK)
+    throw Error(ErrorCode::kInternal, "zlib deflateInit2 failed");
+  std::unique_ptr<z_stream, int (*)(z_stream*)> guard(&zs, &deflateEnd);
+  std::string out;
+  out.resize(deflateBound(&zs, static_cast<uLong>(in.size())) + 64);
+  zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(in.data()));
+  zs.avail_in = static_cast<uInt>(in.size());
+  zs.next_out = reinterpret_cast<Bytef*>(out.data());
+  zs.avail_out = static_cast<uInt>(out.size());
+  if (deflate(&zs, Z_FINISH) != Z_STREAM_END) throw Error(ErrorCode::kInternal, "zlib deflate did not finish");
+  out.resize(zs.total_out);
+  return out;
+}
+
+// The series CSV as a product file (one row per distinct content); returns its id.
+std::int64_t storeSeries(storage::Database& db, const std::string& csv, std::int64_t rows, double first_gps, double last_gps) {
+  return db.transaction([&] {
+    storage::FileStore fs(db);
+    const storage::Sha256Digest sha = storage::sha256Of(csv);
+    if (const auto f = fs.findIngested(sha)) return f->id;
+    storage::NewInputFile nf;
+    nf.sha256 = sha;
+    nf.original_name = "adcs-sim-series.csv";
+    nf.size_bytes = csv.size();
+    nf.format = kAdcsSimSeriesFormat;
+    nf.format_version = "1";
+    nf.format_description = "ogns adcs-sim time series CSV (product of an adcs_sim job)";
+    nf.received_by = "adcs_sim job";
+    const std::int64_t id = fs.beginIngested(nf);
+    const std::string gz = gzipBytes(csv);
+    storage::ArchiveWriter w(db, id);
+    w.write(gz.data(), gz.size());
+    const auto [size, digest] = w.finish();
+    storage::IngestCompletion c;
+    c.archive_encoding = "gzip";
+    c.archive_size = size;
+    c.archive_sha256 = digest;
+    c.record_count = rows;
+    c.first_time_gps = first_gps;
+    c.last_time_gps = last_gps;
+    c.counts = {{"rows", rows}};
+    fs.completeIngested(id, c);
+    return id;
+  });
+}
+
+}  // namespace
+
 nlohmann::json executeAdcsSimJob(const nlohmann::json& params, JobContext& ctx) {
   ctx.progress(0.0, "parsing the scenario");
   AdcsSimPlan plan = parseAdcsScenario(params.at("scenario"), "scenario");
   ctx.progress(0.05, "simulating");
   const AdcsSimRun run = runAdcsSimulation(plan, adcsIgrfPath());
+  ctx.progress(0.95, "storing the time series");
+  const std::size_t n = run.result.samples.size();
+  const int every = static_cast<int>((n + kAdcsSimSeriesMaxRows - 1) / kAdcsSimSeriesMaxRows);
+  std::ostringstream os;
+  writeAdcsSimCsv(os, run.result, std::max(1, every));
+  const std::int64_t rows = static_cast<std::int64_t>((n + static_cast<std::size_t>(std::max(1, every)) - 1) /
+                                                      static_cast<std::size_t>(std::max(1, every)));
+  const double t0 = run.start_gps_s;
+  const double t1 = t0 + (n ? run.result.samples.back().t_s : 0.0);
+  const std::int64_t file_id =
+      ctx.service().db->with([&](storage::Database& db) { return storeSeries(db, os.str(), rows, t0, t1); });
   ctx.progress(0.99, "summarising");
-  return nlohmann::json::parse(adcsSimSummary(plan, run, "request body").dump());
+  nlohmann::json j = nlohmann::json::parse(adcsSimSummary(plan, run, "request body").dump());
+  j["timeseries"] = {{"file_id", file_id},
+                     {"rows", rows},
+                     {"every_control_periods", std::max(1, every)},
+                     {"step_s", std::max(1, every) * plan.sc.control_period_s},
+                     {"format", kAdcsSimSeriesFormat},
+                     {"columns", adcsSimCsvColumns()},
+                     {"link", "/v1/adcs-sim-runs/{job id}/timeseries"}};
+  return j;
 }
 
 nlohmann::json executeRwaFitJob(const nlohmann::json& params, JobContext& ctx) {

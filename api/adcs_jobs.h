@@ -29,6 +29,9 @@ struct AdcsSimPlan {
   double env_step_s = 5.0;                                   // environment table step [s]
   double inclination_rad = -1.0;                             // orbit inclination [rad]
   Eigen::Vector3d rotvec0 = Eigen::Vector3d::Zero();         // initial attitude from LVLH, rotation vector [rad]
+  // estimator "mekf" with mekf.start "true_attitude": q0 of the filter = the
+  // true initial attitude (set by runAdcsSimulation once q0_BN is known).
+  bool mekf_start_true = false;
 };
 
 // `file` names the scenario in errors (a path, or "request body").
@@ -37,6 +40,7 @@ AdcsSimPlan parseAdcsScenario(const nlohmann::json& root, const std::string& fil
 struct AdcsSimRun {
   adcs::AdcsResult result;
   double orbital_period_s = 0.0;
+  double start_gps_s = 0.0;  // time of the first sample [GPS s since 1980-01-06]
 };
 
 // Seed 001's ISS orbit (Table 7.1) with the IGRF-14 table at `igrf_path`;
@@ -64,6 +68,18 @@ struct RwaFitReport {
 };
 
 RwaFitReport rwaFit(const std::vector<ingest::RwaStepRecord>& records, const RwaFitOptions& options);
+
+// The adcs_sim job's time series is stored as a product file (input_files +
+// file_archive_chunks, gzip, format kAdcsSimSeriesFormat, received_by
+// "adcs_sim job"): identical series share one row (SHA-256). The job result's
+// "timeseries" object names it: {file_id, rows, every_control_periods,
+// step_s, format, columns, link}. GET /v1/adcs-sim-runs/{job id}/timeseries
+// serves it (routes_adcs.cpp). At most kAdcsSimSeriesMaxRows rows are stored
+// (every k-th control period otherwise).
+inline constexpr const char* kAdcsSimSeriesFormat = "adcs_sim_series_csv";
+inline constexpr std::size_t kAdcsSimSeriesMaxRows = 100000;
+// The CSV's column names, in order (writeAdcsSimCsv).
+std::vector<std::string> adcsSimCsvColumns();
 
 // Job executors (server/builtin_jobs.cpp). adcs_sim params: {"scenario": {...}}.
 // rwa_fit params: {"records": [{"name", "csv", "file_id"?, "sha256"}], "options": {...}}.

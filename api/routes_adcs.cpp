@@ -3,9 +3,16 @@
 //
 //   POST /v1/adcs-sim-runs   body = the `ogns adcs-sim` scenario JSON (schema in
 //                            api/adcs_jobs.h; a bad field -> 400 naming it) -> 202 {"job"}
+//   GET  /v1/adcs-sim-runs/{id}/timeseries?every=N&format=csv|json
+//                            the time series of adcs_sim job {id} (stored as a product file by the
+//                            job, api/adcs_jobs.h), every N-th stored row (default 1); 409 until the
+//                            job succeeded, 404 for another job kind or a run that stored none
 //   POST /v1/rwa-fits        {files: [file ids of ingested rwa_step_csv uploads] | records: [{name, csv}],
 //                             inertia_kgm2, fit_inertia, viscous_only, w_delta_radps, each} -> 202 {"job"};
 //                            the result lists each input's name, file id (when uploaded) and SHA-256.
+
+#include <cstdlib>
+#include <string_view>
 
 #include "api/adcs_jobs.h"
 #include "api/codecs.h"
@@ -154,6 +161,86 @@ void addAdcsRoutes(Router& r, ServiceContext& ctx) {
       return storage::JobStore(db).enqueue("adcs_sim", Json{{"scenario", body}}.dump(), who);
     });
     return queued(job, "simulation summary");
+  });
+
+  RouteInfo series{"GET", "/v1/adcs-sim-runs/{id}/timeseries",
+                   "Time series of an ADCS simulation job (id = the job's id): CSV or JSON, decimated by `every`"};
+  series.tag = "adcs";
+  series.query = {{"every", "keep every N-th stored row (integer >= 1, default 1)", "integer"},
+                  {"format", "csv (default) | json (columns + rows of numbers)"}};
+  series.response_content_type = "text/csv";
+  r.add(series, [&ctx](const Request& req, const PathParams& pp) {
+    const std::string format = req.param("format") ? *req.param("format") : "csv";
+    if (format != "csv" && format != "json")
+      throw Error(ErrorCode::kInvalidArgument, "unknown format", {.field = "format", .expected = "csv | json", .got = format});
+    long long every = 1;
+    if (const std::string* e = req.param("every")) {
+      char* end = nullptr;
+      every = std::strtoll(e->c_str(), &end, 10);
+      if (e->empty() || *end != '\0' || every < 1 || every > 100000000)
+        throw Error(ErrorCode::kInvalidArgument, "every must be an integer >= 1", {.field = "every", .expected = "an integer in [1, 1e8]", .got = *e});
+    }
+    const std::string& id_text = pp.at("id");
+    char* end = nullptr;
+    const long long id = std::strtoll(id_text.c_str(), &end, 10);
+    if (id_text.empty() || *end != '\0' || id < 1)
+      throw Error(ErrorCode::kInvalidArgument, "not a job id", {.field = "id", .expected = "a positive integer", .got = id_text});
+    return ctx.db->with([&](storage::Database& db) {
+      const auto job = storage::JobStore(db).get(id);
+      if (!job || job->kind != "adcs_sim")
+        throw Error(ErrorCode::kNotFound, "no ADCS simulation job with this id", {.field = "id", .got = id_text});
+      if (job->status != storage::JobStatus::kSucceeded)
+        throw Error(ErrorCode::kConflict, std::string("the job is ") + storage::jobStatusName(job->status) +
+                                              "; its time series exists once it succeeded",
+                    {.field = "id", .expected = "a succeeded job", .got = storage::jobStatusName(job->status)});
+      const Json result = Json::parse(job->result.value_or("{}"));
+      if (!result.contains("timeseries"))
+        throw Error(ErrorCode::kNotFound, "this run stored no time series (it ran before they were stored)", {.field = "id", .got = id_text});
+      const Json& ts = result.at("timeseries");
+      const std::int64_t file_id = ts.at("file_id").get<std::int64_t>();
+      const std::string text = archiveText(db, file_id, "adcs-sim-series.csv");
+      // Header, then every N-th data row.
+      std::string out;
+      Json rows = Json::array();
+      std::size_t pos = 0, row = 0;
+      bool header = true;
+      while (pos < text.size()) {
+        std::size_t nl = text.find('\n', pos);
+        if (nl == std::string::npos) nl = text.size();
+        const std::string_view line(text.data() + pos, nl - pos);
+        if (header || row++ % static_cast<std::size_t>(every) == 0) {
+          if (format == "csv") {
+            out.append(line);
+            out += '\n';
+          } else if (!header) {
+            Json v = Json::array();
+            std::size_t a = 0;
+            while (a <= line.size()) {
+              std::size_t b = line.find(',', a);
+              if (b == std::string_view::npos) b = line.size();
+              v.push_back(std::strtod(std::string(line.substr(a, b - a)).c_str(), nullptr));
+              a = b + 1;
+            }
+            rows.push_back(std::move(v));
+          }
+        }
+        header = false;
+        pos = nl + 1;
+      }
+      if (format == "json") {
+        return jsonResponse(Json{{"job_id", id},
+                                 {"file_id", file_id},
+                                 {"every", every},
+                                 {"step_s", ts.at("step_s").get<double>() * static_cast<double>(every)},
+                                 {"columns", ts.at("columns")},
+                                 {"count", rows.size()},
+                                 {"rows", rows}});
+      }
+      Response resp;
+      resp.content_type = "text/csv";
+      resp.body = std::move(out);
+      return resp;
+    });
   });
 
   RouteInfo fit{"POST", "/v1/rwa-fits", "Identify a reaction wheel's motor model (J, K_tau, b, c) from step records (operator), as a job"};

@@ -78,7 +78,7 @@ void setupAdcsSim(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("adcs-sim", "Closed-loop magnetorquer ADCS simulation (detumbling, nadir pointing) from a JSON scenario");
   cmd->footer(
       "Orbit: seed 001's ISS orbit (Table 7.1, epoch 2025-03-04), IGRF-14, Sun, conical shadow. Estimator in the\n"
-      "loop: the truth attitude and rate (said in the summary). Summary JSON on standard output.\n"
+      "loop: \"truth\" attitude and rate, or \"mekf\" on simulated sensors (said in the summary). Summary JSON on stdout.\n"
       "Scenario (JSON; [..] = range, * = required, others default as shown):\n"
       "  duration_orbits* (0, 30]          control_period_s* (0, 10] s (seed: 2 detumbling, 0.5 pointing)\n"
       "  substeps [1, 100] = 5 (RK4 per period)   environment_step_s (0, 60] = largest multiple of the period <= 5 s\n"
@@ -92,15 +92,26 @@ void setupAdcsSim(CLI::App& app) {
       "     gyro_gain = 3500 (Sec. 7.2), detumbled_rate_degps = 5, switch_rate_degps = 1,\n"
       "     pointing_law \"nadir\" (tilt only, ogns) | \"quaternion\" (seed Eq. 6.19) = nadir,\n"
       "     pd: { k_e [0, 1e-2] = 3e-8 N m, k_w [0, 1] = 1e-5 N m s },\n"
-      "     dipole_compensation_Am2 [x, y, z] = 0, dipole_estimator_time_s [0, 1e6] = 0 (off) }\n"
+      "     dipole_compensation_Am2 [x, y, z] = 0, dipole_estimator_time_s [0, 1e6] = 0 (off),\n"
+      "     dipole_estimator \"integral\" | \"least_squares\" = integral (on-board residual-dipole estimate),\n"
+      "     dipole_ls: { window_periods [1, 1e4] = 40, warmup_s [0, 1e6] = 600, forgetting (0, 1] = 0.995,\n"
+      "                  torque_bias = false } }\n"
+      "  estimator \"truth\" | \"mekf\" = mekf if sensors are given, else truth\n"
+      "  sensors: { magnetometer: { noise_nT = 200, bias_nT [x, y, z] = 0 }, gyro: { arw_deg_per_rts = 0.01,\n"
+      "     rrw_deg_per_s15 = 3.17e-5, bias_degps [x, y, z] = 0 }, sun_sensors \"istsat1\" | \"none\" = istsat1,\n"
+      "     css_noise [0, 1] = 0.001, seed = 1 }          (seed 001 Tables 4.1-4.3; five photodiodes, 70 deg)\n"
+      "  mekf: { start \"single_frame\" (needs the Sun) | \"true_attitude\" = single_frame,\n"
+      "     initial_sigma_deg (0, 180] = 20 (single_frame) / 1 (true_attitude) }\n"
       "  disturbances: { gravity_gradient = true, aerodynamic = true, aero_model \"fixed_cp\" | \"moving_cp_eq312a\",\n"
       "     drag_area_m2 = 0.02655, cp_offset_m [x, y, z] = [0.01, 0, 0], solar_pressure = true }\n"
       "Unknown, missing (*) or out-of-range fields are errors naming the field and its range.\n"
-      "Example (the ogns-tuned seed 001 Sec. 7.3 run, ~1 s):\n"
+      "Example (the ogns-tuned seed 001 Sec. 7.3 run, MEKF in the loop, ~1.5 s):\n"
       "  {\"duration_orbits\": 7, \"control_period_s\": 0.5,\n"
       "   \"spacecraft\": {\"inertia_kgm2\": [1.7e-3, 1.7e-3, 1.7e-3], \"residual_dipole_Am2\": [0.005, 0, 0]},\n"
       "   \"initial\": {\"rate_degps\": [0.577, 0.577, -0.577], \"attitude_rotvec_deg\": [11.5, -17.2, 22.9]},\n"
-      "   \"controller\": {\"mode\": \"pointing\", \"pd\": {\"k_e\": 1e-7, \"k_w\": 3e-5}, \"dipole_estimator_time_s\": 700}}\n"
+      "   \"controller\": {\"mode\": \"pointing\", \"pd\": {\"k_e\": 7e-8, \"k_w\": 2e-5},\n"
+      "                  \"dipole_estimator\": \"least_squares\"},\n"
+      "   \"sensors\": {}}\n"
       "  ogns adcs-sim pointing.json --out series.csv --every 20 > summary.json");
   cmd->add_option("scenario", o->scenario, "scenario JSON file")->required();
   cmd->add_option("--out", o->out, "time series CSV (t, q_BN, omega, |omega_BO|, nadir error, power, mode)");

@@ -129,7 +129,7 @@ struct AdcsScenario {
   int dipole_ls_window_periods = 40;     // W: periods per regression window [-]
   double dipole_ls_warmup_s = 600.0;     // first use of the estimate [s]
   bool dipole_ls_torque_bias = false;    // also estimate a constant body torque
-  double dipole_ls_forgetting = 1.0;     // lambda per window (1 = growing memory) [-]
+  double dipole_ls_forgetting = 0.995;   // lambda per window (1 = growing memory; 0.995 ~ 4000 s at 20 s) [-]
 
   AttitudeEstimatorKind estimator = AttitudeEstimatorKind::kTruth;
   AdcsSensors sensors;                   // read when estimator == kMekf

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -57,6 +58,54 @@ TEST(CmdAdcsSimIntegration, DetumbleThenPointSummaryAndSeries) {
   EXPECT_GT(std::count(csv.begin(), csv.end(), '\n'), 100);
 }
 
+// The MEKF in the loop: 0.4 orbit of pointing from the true attitude (the
+// filter started there; at the seed epoch the orbit starts in eclipse, where
+// a single-frame start has no Sun), least-squares dipole estimate. Checks the
+// plumbing: the summary says "mekf", the estimate error is small, the series
+// carries the estimate columns.
+TEST(CmdAdcsSimIntegration, MekfInTheLoopIsReportedWithItsError) {
+  OGNS_REQUIRE_SHARED("igrf/igrf14coeffs.txt");
+  const std::string dir = ::testing::TempDir();
+  const char* sc = R"({
+    "duration_orbits": 0.4, "control_period_s": 0.5,
+    "spacecraft": {"inertia_kgm2": [1.62e-3, 1.76e-3, 1.84e-3], "residual_dipole_Am2": [0.005, 0, 0]},
+    "initial": {"rate_degps": [0.2, -0.1, 0.1], "attitude_rotvec_deg": [5, -3, 4]},
+    "controller": {"mode": "pointing", "pd": {"k_e": 7e-8, "k_w": 2e-5}, "dipole_estimator": "least_squares",
+                   "dipole_ls": {"warmup_s": 300}},
+    "sensors": {"seed": 7}, "mekf": {"start": "true_attitude"}
+  })";
+  runOgns({"adcs-sim", write("mekf.json", sc), "--igrf", test::sharedData("igrf/igrf14coeffs.txt"), "-o",
+           dir + "mekf_summary.json", "--out", dir + "mekf_series.csv", "--every", "100"});
+  const auto j = nlohmann::json::parse(slurp(dir + "mekf_summary.json"));
+  EXPECT_EQ(j["estimator_kind"], "mekf");
+  EXPECT_NE(j["estimator"].get<std::string>().find("MEKF"), std::string::npos);
+  EXPECT_EQ(j["mekf_start"], "true_attitude");
+  EXPECT_EQ(j["estimator_valid_from_s"].get<double>(), 0.0);
+  EXPECT_EQ(j["dipole_estimator"], "least_squares");
+  EXPECT_GT(j["estimator_measurements"]["magnetometer_used"].get<int>(), 1000);
+  // Whole run (no "after the first orbit" in 0.4 orbit): the final error is a sample of the filter's accuracy.
+  EXPECT_LT(j["final_nadir_error_deg"].get<double>(), 90.0);
+  const std::string csv = slurp(dir + "mekf_series.csv");
+  EXPECT_NE(csv.find("estimate_valid,estimate_error_deg"), std::string::npos);
+  // Every written sample has a valid estimate; after the first 200 s (the
+  // gyro bias, unknown to the filter at 1 deg/s, settles: ~9 deg at 50 s)
+  // within 2 deg of the truth (measured <= 0.86 deg).
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  int rows = 0;
+  while (std::getline(in, line)) {
+    const auto last = line.rfind(',');
+    const auto prev = line.rfind(',', last - 1);
+    EXPECT_EQ(line.substr(prev + 1, last - prev - 1), "1") << line;
+    if (std::stod(line) >= 200.0) {
+      EXPECT_LT(std::stod(line.substr(last + 1)), 2.0) << line;
+    }
+    ++rows;
+  }
+  EXPECT_GT(rows, 10);
+}
+
 struct Bad { const char* name; std::string json; std::string field; std::string expected_part; };
 
 TEST(CmdAdcsSim, BadScenariosNameFieldAndRange) {
@@ -88,6 +137,22 @@ TEST(CmdAdcsSim, BadScenariosNameFieldAndRange) {
       {"duty", R"({"duration_orbits": 1, "control_period_s": 0.5, )" + base_sc +
                    R"(, "actuators": {"magnetorquer": {"max_duty": 1.5}}, "controller": {"mode": "pointing"}})",
        "actuators.magnetorquer.max_duty", "(0, 1]"},
+      {"estimator_value", R"({"duration_orbits": 1, "control_period_s": 0.5, "estimator": "kalman", )" + base_sc +
+                              R"(, "controller": {"mode": "pointing"}})",
+       "estimator", "\"mekf\""},
+      {"sensors_truth", R"({"duration_orbits": 1, "control_period_s": 0.5, "estimator": "truth", "sensors": {}, )" + base_sc +
+                            R"(, "controller": {"mode": "pointing"}})",
+       "sensors", "mekf"},
+      {"mag_noise", R"({"duration_orbits": 1, "control_period_s": 0.5, "sensors": {"magnetometer": {"noise_nT": -1}}, )" +
+                        base_sc + R"(, "controller": {"mode": "pointing"}})",
+       "sensors.magnetometer.noise_nT", "[0, 100000]"},
+      {"ls_window", R"({"duration_orbits": 1, "control_period_s": 0.5, )" + base_sc +
+                        R"(, "controller": {"mode": "pointing", "dipole_estimator": "least_squares",
+                                            "dipole_ls": {"window_periods": 0}}})",
+       "controller.dipole_ls.window_periods", "[1, 10000]"},
+      {"ls_without", R"({"duration_orbits": 1, "control_period_s": 0.5, )" + base_sc +
+                         R"(, "controller": {"mode": "pointing", "dipole_ls": {}}})",
+       "controller.dipole_ls", "least_squares"},
   };
   for (const Bad& b : cases) {
     try {

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -93,6 +94,67 @@ TEST_F(AdcsJobs, SimulationRunsAsAJobWithItsSummaryStored) {
   EXPECT_LT(s.at("final_rate_BO_degps").get<double>(), 16.0);  // |w| started at 15 deg/s (+ orbit rate)
   for (const char* k : {"mean_power_mW", "peak_power_mW", "detumble_time_s", "within_10deg_after_first_orbit"})
     EXPECT_TRUE(s.contains(k)) << k;
+}
+
+// The job stores its time series as a product file; GET
+// /v1/adcs-sim-runs/{id}/timeseries serves it as CSV or JSON, every N-th row.
+TEST_F(AdcsJobs, SimulationTimeSeriesIsStoredAndServedDecimated) {
+  OGNS_REQUIRE_SHARED("igrf/igrf14coeffs.txt");
+  ::setenv("OGNS_IGRF_COEFFS", test::sharedData("igrf/igrf14coeffs.txt").c_str(), 1);
+  const Response post = call("POST", "/v1/adcs-sim-runs", kScenario, operator_);
+  ASSERT_EQ(post.status, 202) << post.body;
+  const std::int64_t id = Json::parse(post.body).at("job").at("id").get<std::int64_t>();
+  const std::string path = "/v1/adcs-sim-runs/" + std::to_string(id) + "/timeseries";
+  // Not run yet: 409.
+  EXPECT_EQ(call("GET", path, {}, viewer_).status, 409);
+  const Json j = runAndGet(id);
+  ASSERT_EQ(j.at("status"), "succeeded") << j.dump();
+  const Json& ts = j.at("result").at("timeseries");
+  const std::int64_t samples = j.at("result").at("samples").get<std::int64_t>();
+  EXPECT_EQ(ts.at("rows").get<std::int64_t>(), samples);  // short run: every control period stored
+  EXPECT_EQ(ts.at("format"), kAdcsSimSeriesFormat);
+  // The file row: a product with its row count.
+  const Response f = call("GET", "/v1/files/" + std::to_string(ts.at("file_id").get<std::int64_t>()), {}, viewer_);
+  ASSERT_EQ(f.status, 200) << f.body;
+  EXPECT_NE(f.body.find(kAdcsSimSeriesFormat), std::string::npos) << f.body;
+  // CSV, full and every 10th row.
+  auto get = [&](const std::string& query) {
+    Request r;
+    r.method = "GET";
+    r.path = path;
+    std::istringstream in(query);
+    std::string kv;
+    while (std::getline(in, kv, '&'))
+      if (!kv.empty()) r.query[kv.substr(0, kv.find('='))] = kv.substr(kv.find('=') + 1);
+    r.headers["authorization"] = "Bearer " + viewer_;
+    return svc_.handle(r);
+  };
+  const Response full = get("");
+  ASSERT_EQ(full.status, 200) << full.body;
+  EXPECT_EQ(full.content_type, "text/csv");
+  EXPECT_EQ(full.body.rfind("t_s,qw,qx,qy,qz", 0), 0u);
+  EXPECT_EQ(std::count(full.body.begin(), full.body.end(), '\n'), samples + 1);
+  const Response dec = get("every=10");
+  ASSERT_EQ(dec.status, 200) << dec.body;
+  EXPECT_EQ(std::count(dec.body.begin(), dec.body.end(), '\n'), (samples + 9) / 10 + 1);
+  // JSON: columns + rows; row k is the sample at k * 10 control periods (2 s each).
+  const Response js = get("every=10&format=json");
+  ASSERT_EQ(js.status, 200) << js.body;
+  const Json d = Json::parse(js.body);
+  EXPECT_EQ(d.at("columns").at(0), "t_s");
+  EXPECT_EQ(d.at("columns").size(), d.at("rows").at(0).size());
+  EXPECT_EQ(d.at("count").get<std::int64_t>(), (samples + 9) / 10);
+  EXPECT_DOUBLE_EQ(d.at("rows").at(3).at(0).get<double>(), 60.0);
+  EXPECT_DOUBLE_EQ(d.at("step_s").get<double>(), 20.0);
+  // Errors: bad every / format 400; unknown job or another kind 404.
+  EXPECT_EQ(get("every=0").status, 400);
+  EXPECT_EQ(get("every=x").status, 400);
+  EXPECT_EQ(get("format=xml").status, 400);
+  EXPECT_EQ(call("GET", "/v1/adcs-sim-runs/999/timeseries", {}, viewer_).status, 404);
+  // The route is in the OpenAPI document with its query parameters.
+  const Json oa = Json::parse(call("GET", "/v1/openapi.json", {}, viewer_).body);
+  ASSERT_TRUE(oa.at("paths").contains("/v1/adcs-sim-runs/{id}/timeseries"));
+  EXPECT_NE(oa.at("paths").at("/v1/adcs-sim-runs/{id}/timeseries").dump().find("every"), std::string::npos);
 }
 
 TEST_F(AdcsJobs, BadScenarioIs400NamingTheFieldAndViewerIsRefused) {
