@@ -6,7 +6,10 @@
 //                                  0.5 s period (~80 000 periods x 5 RK4 steps),
 //                                  PD pointing, gravity gradient, residual
 //                                  dipole, aerodynamic (arg 0: fixed r_cp,
-//                                  1: Eq. 3.12a moving r_cp), SRP.
+//                                  1: Eq. 3.12a moving r_cp), SRP; arg 2: ogns's
+//                                  tuned loop with the least-squares dipole
+//                                  estimate, 3: the same with the MEKF on
+//                                  simulated sensors in the loop.
 //   BM_AdcsSevenOrbitsEndToEnd     the same including building the environment
 //                                  (orbit, IGRF-14 degree 13, Sun, shadow at
 //                                  every 0.5 s sample) -- what `ogns adcs-sim`
@@ -15,6 +18,7 @@
 //                                  10 ms step, ~8 000 steps x 4 RK4).
 #include <benchmark/benchmark.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -42,7 +46,11 @@ const attitude::IgrfModel* igrf() {
   return m;
 }
 
-adcs::AdcsScenario scenario(const test::AdcsEnvironment& E, bool moving_cp) {
+// variant 0: the seed's PD (default gains), fixed r_cp; 1: Eq. 3.12a moving
+// r_cp; 2: ogns's tuned loop (nadir-only PD 7e-8/2e-5, least-squares dipole
+// estimate), truth estimator; 3: the same with the MEKF on simulated sensors.
+adcs::AdcsScenario scenario(const test::AdcsEnvironment& E, std::int64_t variant) {
+  const bool moving_cp = variant == 1;
   adcs::AdcsScenario sc;
   sc.inertia_B = attitude::istsat1InertiaStowed();
   sc.residual_dipole_B = Eigen::Vector3d(0.005, 0.0, 0.0);
@@ -51,27 +59,33 @@ adcs::AdcsScenario scenario(const test::AdcsEnvironment& E, bool moving_cp) {
              adcs::lvlhAttitude(E.env[0].r_N, E.env[0].v_N);
   sc.omega0_BN_B = Eigen::Vector3d(1, 1, -1).normalized() * (3.14159265358979323846 / 180.0);
   sc.aero.moving_cp_eq312a = moving_cp;
+  if (variant >= 2) {
+    sc.pd_nadir_only = true;
+    sc.pd_gains = {7e-8, 2e-5};
+    sc.dipole_estimator = adcs::DipoleEstimatorKind::kLeastSquares;
+  }
+  if (variant == 3) sc.estimator = adcs::AttitudeEstimatorKind::kMekf;
   return sc;
 }
 
 void BM_AdcsSevenOrbitsLoop(benchmark::State& st) {
   if (igrf() == nullptr) { st.SkipWithError("igrf/igrf14coeffs.txt absent (set OGNS_SHARED_DATA)"); return; }
   static const test::AdcsEnvironment E = test::seed001Environment(*igrf(), 7.0, 0.5);
-  const adcs::AdcsScenario sc = scenario(E, st.range(0) != 0);
+  const adcs::AdcsScenario sc = scenario(E, st.range(0));
   for (auto _ : st) {
     const adcs::AdcsResult r = adcs::simulateAdcs(sc, E.env, E.orbital_period_s, adcs::valladoDensity);
     benchmark::DoNotOptimize(r.summary.mean_power_W);
   }
   st.counters["periods"] = static_cast<double>(E.env.size());
 }
-BENCHMARK(BM_AdcsSevenOrbitsLoop)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AdcsSevenOrbitsLoop)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
 
 void BM_AdcsSevenOrbitsEndToEnd(benchmark::State& st) {
   if (igrf() == nullptr) { st.SkipWithError("igrf/igrf14coeffs.txt absent (set OGNS_SHARED_DATA)"); return; }
   adcs::AdcsSummary s;
   for (auto _ : st) {
     const test::AdcsEnvironment E = test::seed001Environment(*igrf(), 7.0, 0.5);
-    s = adcs::simulateAdcs(scenario(E, false), E.env, E.orbital_period_s, adcs::valladoDensity).summary;
+    s = adcs::simulateAdcs(scenario(E, 0), E.env, E.orbital_period_s, adcs::valladoDensity).summary;
     benchmark::ClobberMemory();
   }
   std::fprintf(stderr, "run: E %.4g J peak %.4g W mean %.4f mW, within 20 deg %.4f, within 10 deg %.4f\n", s.total_energy_J, s.peak_power_W,
@@ -88,7 +102,7 @@ void BM_AdcsSevenOrbitsEndToEndInterpolated(benchmark::State& st) {
   for (auto _ : st) {
     test::AdcsEnvironment E = test::seed001Environment(*igrf(), 7.0, 5.0);
     E.env = adcs::interpolateEnvironment(E.env, 10);
-    s = adcs::simulateAdcs(scenario(E, false), E.env, E.orbital_period_s, adcs::valladoDensity).summary;
+    s = adcs::simulateAdcs(scenario(E, 0), E.env, E.orbital_period_s, adcs::valladoDensity).summary;
     benchmark::ClobberMemory();
   }
   std::fprintf(stderr, "run: E %.4g J peak %.4g W mean %.4f mW, within 20 deg %.4f, within 10 deg %.4f\n", s.total_energy_J, s.peak_power_W,
