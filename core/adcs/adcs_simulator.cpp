@@ -2,13 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <random>
 #include <string>
 
 #include "core/adcs/dipole_estimator.h"
 #include "core/attitude/rigid_body.h"
 #include "core/error.h"
 #include "core/orbit/exponential_atmosphere.h"
-#include "core/sim/sim_random.h"
 
 namespace ogns::adcs {
 
@@ -27,6 +28,40 @@ double nadirError(const attitude::Quaternion& q_BN, const Eigen::Vector3d& r_N) 
   const double c = std::clamp(z_N.dot(-r_N.normalized()), -1.0, 1.0);
   return std::acos(c);
 }
+
+// Reproducible N(0, 1) deviates for the simulated sensors, one stream per
+// noise process: std::mt19937_64 (its sequence is fixed by the C++ standard)
+// seeded by the SplitMix64 finaliser (Steele, Lea & Flood 2014) of (seed,
+// stream), Box-Muller (Box & Muller 1958) on 53-bit uniforms, both deviates
+// used. (core/sim has the same scheme, but core/adcs sits below core/sim.)
+class NormalStream {
+ public:
+  NormalStream(std::uint64_t seed, std::uint64_t stream) : eng_(mix(mix(seed) ^ (stream * 0x9E3779B97F4A7C15ULL))) {}
+  double operator()() {
+    if (has_spare_) {
+      has_spare_ = false;
+      return spare_;
+    }
+    const double u1 = 1.0 - uniform();  // (0, 1]
+    const double u2 = uniform();
+    const double r = std::sqrt(-2.0 * std::log(u1));
+    spare_ = r * std::sin(2.0 * kPi * u2);
+    has_spare_ = true;
+    return r * std::cos(2.0 * kPi * u2);
+  }
+
+ private:
+  static std::uint64_t mix(std::uint64_t x) {
+    x += 0x9E3779B97F4A7C15ULL;
+    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+    return x ^ (x >> 31);
+  }
+  double uniform() { return static_cast<double>(eng_() >> 11) * 0x1.0p-53; }
+  std::mt19937_64 eng_;
+  bool has_spare_ = false;
+  double spare_ = 0.0;
+};
 
 }  // namespace
 
@@ -98,19 +133,21 @@ AdcsResult simulateAdcs(const AdcsScenario& sc, const std::vector<attitude::Refe
   const bool mekf_on = sc.estimator == AttitudeEstimatorKind::kMekf;
   std::optional<attitude::MekfSequential> mekf;
   const AdcsSensors& sen = sc.sensors;
-  sim::SimRandom rng_gyro(sen.seed, sim::SimStream::kGyroNoise), rng_bias(sen.seed, sim::SimStream::kGyroBias),
-      rng_mag(sen.seed, sim::SimStream::kMagnetometerNoise);
-  std::vector<sim::SimRandom> rng_css;
+  NormalStream rng_gyro(sen.seed, 1), rng_bias(sen.seed, 2), rng_mag(sen.seed, 3);
+  std::vector<NormalStream> rng_css;
   const attitude::GyroDiscreteNoise gyro_noise = attitude::gyroDiscreteNoise(sen.gyro, T);
   Eigen::Vector3d beta = sen.gyro.bias0_B;
   if (mekf_on) {
     mekf.emplace(sc.mekf ? *sc.mekf : attitude::MekfConfig::fromSensorModels(sen.css, sen.magnetometer, sen.gyro));
-    for (std::size_t j = 0; j < sen.css.size(); ++j) rng_css.emplace_back(sen.seed, sim::SimStream::kCssNoise, j);
+    for (std::size_t j = 0; j < sen.css.size(); ++j) rng_css.emplace_back(sen.seed, 100 + j);
     sum.estimator = "MEKF in the loop (core/attitude/mekf.h, sequential) on simulated magnetometer, gyro and " +
                     std::to_string(sen.css.size()) + " coarse sun sensors";
     sum.estimator_valid_from_s = -1.0;
   }
-  auto normal3 = [](sim::SimRandom& g) { return Eigen::Vector3d(g.normal(), g.normal(), g.normal()); };
+  auto normal3 = [](NormalStream& g) {
+    const double a = g(), b = g(), c = g();
+    return Eigen::Vector3d(a, b, c);
+  };
   double est_err2 = 0.0, est_err_max = 0.0;
 
   for (std::size_t k = 0; k < env.size(); ++k) {
@@ -138,7 +175,7 @@ AdcsResult simulateAdcs(const AdcsScenario& sc, const std::vector<attitude::Refe
                                     sen.magnetometer.noise_sigma_T * normal3(rng_mag));
       const Eigen::Vector3d s_B = st.q_BN * e.s_sun_N;
       for (std::size_t j = 0; j < sen.css.size(); ++j)
-        ts.css.emplace_back(attitude::cssReading(sen.css[j], s_B, e.sunlit_fraction, 0.0, rng_css[j].normal()));
+        ts.css.emplace_back(attitude::cssReading(sen.css[j], s_B, e.sunlit_fraction, 0.0, rng_css[j]()));
       const attitude::AttitudeEstimate& a = mekf->step(ts, e);
       B_c = *ts.B_meas_B;
       att_ok = a.valid;

@@ -65,7 +65,7 @@ struct AdcsSensors {
   attitude::MagnetometerModel magnetometer = attitude::istsat1Magnetometer();
   attitude::GyroModel gyro = attitude::istsat1Gyro();
   std::vector<attitude::CoarseSunSensor> css = attitude::istsat1CoarseSunSensors();
-  std::uint64_t seed = 1;  // core/sim/sim_random.h streams (gyro, gyro bias, magnetometer, CSS j)
+  std::uint64_t seed = 1;  // noise streams (gyro, gyro bias, magnetometer, CSS j), adcs_simulator.cpp
 };
 
 struct AdcsScenario {

@@ -123,6 +123,7 @@ TEST(AdcsClosedLoopIntegration, NadirPointingSec73) {
       if (std::getenv("OGNS_ADCS_CP312")) t.aero.moving_cp_eq312a = true;
       if (const char* m = std::getenv("OGNS_ADCS_MEKF")) {  // 1: single-frame start; 2: started at the true q0
         t.estimator = AttitudeEstimatorKind::kMekf;
+        if (const char* sd = std::getenv("OGNS_ADCS_SEED")) t.sensors.seed = std::strtoull(sd, nullptr, 10);
         if (std::atoi(m) == 2) {
           attitude::MekfConfig mc = attitude::MekfConfig::fromSensorModels(t.sensors.css, t.sensors.magnetometer, t.sensors.gyro);
           mc.q0_BN = t.q0_BN;
@@ -232,10 +233,11 @@ TEST(AdcsClosedLoopIntegration, NadirPointingSec73) {
   //     sequential MEKF, single-frame start. The run starts in eclipse, so the
   //     filter initialises only at sunrise (~1950 s) and the PD only damps
   //     the rate until then; acquisition then takes most of an orbit.
-  //     Measured 91.6 % within 10 deg, attitude estimate error 0.39 deg RMS
-  //     after orbit 1; asserted >= 88 % and < 1 deg RMS. With the filter
-  //     started at t = 0 (an attitude handed over, q0 within ~1 deg) the same
-  //     loop holds 98.9 %: asserted >= 95 %, <= 10.5 mW.
+  //     Measured 91.4 % within 10 deg (90.8-92.1 % over noise seeds 2-4),
+  //     attitude estimate error 0.24 deg RMS after orbit 1; asserted >= 88 %
+  //     and < 1 deg RMS. With the filter started at t = 0 (an attitude handed
+  //     over, q0 within ~1 deg) the same loop holds 99.0 %: asserted >= 95 %,
+  //     <= 10.5 mW.
   AdcsScenario mk = lsq;
   mk.estimator = AttitudeEstimatorKind::kMekf;
   const AdcsSummary sm = simulateAdcs(mk, E.env, E.orbital_period_s, valladoDensity).summary;
