@@ -287,10 +287,20 @@ void addFilterOptions(CLI::App* cmd, FilterFlags& f) {
   cmd->add_option("--satellite", f.satellite,
                   "satellite name for its known antenna offset (default: the file's MARKER NAME)");
   cmd->add_option("--observable", f.observable,
-                  "pseudorange: auto (if-p1p2 when the file has P1 and P2, else c1), c1 (thesis), p1, if-p1p2 "
-                  "(ionosphere-free), if-c1p2")
-      ->check(CLI::IsMember({"auto", "c1", "p1", "if", "if-p1p2", "if-c1p2"}))
+                  "pseudorange: auto (if-p1p2 when the file has P1 and P2, else graphic when it has C1 and the L1 "
+                  "phase, else c1), c1 (thesis), p1, if-p1p2 (ionosphere-free), if-c1p2, graphic (single "
+                  "frequency: (C1 + L1 phase)/2, free of the ionosphere, with a float ambiguity per tracking arc, "
+                  "plus C1 at a looser sigma)")
+      ->check(CLI::IsMember({"auto", "c1", "p1", "if", "if-p1p2", "if-c1p2", "graphic"}))
       ->capture_default_str();
+  cmd->add_option("--graphic-code-sigma", f.graphic_code_sigma,
+                  "graphic: sigma of the C1 code used alongside the GRAPHIC measurement [m] (default 5; 0 = "
+                  "GRAPHIC only)")
+      ->check(CLI::Range(0.0, 1000.0));
+  cmd->add_option("--ambiguity-sigma", f.ambiguity_sigma0, "graphic: prior sigma of a new arc's ambiguity [m] (default 30)")
+      ->check(CLI::Range(0.01, 1e6));
+  cmd->add_flag("--no-elevation-weighting", f.no_elevation_weighting,
+                "graphic: the same sigma at every elevation (default: sigma(e) = sigma sqrt(1/2 + 1/(2 sin^2 e)))");
   cmd->add_option("--carrier-smoothing", f.smoothing_window,
                   "carrier-smooth the pseudoranges over this window [s] while the receiver tracks (Hatch filter); "
                   "0 = raw; default 300 when the file has the observable's carrier phases")
@@ -381,6 +391,11 @@ orbit::RdekfConfig buildConfig(const FilterFlags& f, const orbit::RdekfMeasureme
   if (f.empirical_tau) c.empirical.tau_s = *f.empirical_tau;
   if (f.elevation_mask_deg) c.robust.elevation_mask_rad = *f.elevation_mask_deg * 3.14159265358979323846 / 180.0;
   c.clock_offset_in_geometry = !f.no_clock_geometry;
+  if (c.ambiguity.enabled) {
+    if (f.graphic_code_sigma) c.ambiguity.sigma_code_m = *f.graphic_code_sigma;
+    if (f.ambiguity_sigma0) c.ambiguity.sigma0_m = *f.ambiguity_sigma0;
+    if (f.no_elevation_weighting) c.ambiguity.elevation_weighting = false;
+  }
   c.validate();
   return c;
 }

@@ -107,7 +107,11 @@ struct FilterFlags {
   std::optional<double> elevation_mask_deg;
   bool no_clock_geometry = false;
   std::optional<double> antenna_up;   // antenna phase centre above the centre of mass [m]
-  std::string observable = "auto";    // auto | c1 | p1 | if-p1p2 | if-c1p2
+  std::string observable = "auto";    // auto | c1 | p1 | if-p1p2 | if-c1p2 | graphic
+  // GRAPHIC float ambiguities (observable graphic; core/orbit/rdekf_config.h AmbiguityConfig):
+  std::optional<double> graphic_code_sigma;  // sigma of the C1 code used alongside [m]; 0 = GRAPHIC only
+  std::optional<double> ambiguity_sigma0;    // prior sigma of a new arc's ambiguity [m]
+  bool no_elevation_weighting = false;       // sigma independent of the elevation
   std::optional<double> smoothing_window;  // carrier smoothing window [s]; 0 = raw pseudoranges
   bool thesis = false;                // the thesis's measurement set-up: C1 raw, no antenna offset
   std::string satellite;              // satellite name for its known antenna offset (default: the marker name)

@@ -4,6 +4,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "core/error.h"
@@ -108,6 +109,14 @@ Rdekf::Rdekf(const RdekfConfig& config, const ArcFrame& frame)
     for (int i = 0; i < 3; ++i) active_.push_back(kIdxEmpirical + i);
   }
   nis_window_.assign(static_cast<std::size_t>(config_.robust.divergence_window), 0.0);
+  if (config_.ambiguity.enabled) {
+    const int k = config_.ambiguity.slots;
+    slots_.assign(static_cast<std::size_t>(k), AmbiguitySlot{});
+    amb_ = Eigen::VectorXd::Zero(k);
+    p_xa_ = Eigen::MatrixXd::Zero(kRdekfStateSize, k);
+    const double s0 = config_.ambiguity.sigma0_m;
+    p_aa_ = s0 * s0 * Eigen::MatrixXd::Identity(k, k);
+  }
 }
 
 void Rdekf::initialize(double tau, const RdekfVector& x0, const RdekfMatrix& p0) {
@@ -146,6 +155,49 @@ void Rdekf::initialize(double tau, const RdekfVector& x0, const RdekfMatrix& p0)
   initialized_ = true;
   nis_next_ = nis_count_ = 0;
   consecutive_rejected_ = 0;
+  // Every arc starts again (the runner restarts the smoother's segment).
+  if (!slots_.empty()) {
+    std::fill(slots_.begin(), slots_.end(), AmbiguitySlot{});
+    amb_.setZero();
+    p_xa_.setZero();
+    const double s0 = config_.ambiguity.sigma0_m;
+    p_aa_ = s0 * s0 * Eigen::MatrixXd::Identity(amb_.size(), amb_.size());
+  }
+  last_resets_.clear();
+}
+
+Eigen::VectorXd Rdekf::augmentedState() const {
+  Eigen::VectorXd x(kRdekfStateSize + amb_.size());
+  x.head<kRdekfStateSize>() = x_;
+  x.tail(amb_.size()) = amb_;
+  return x;
+}
+
+Eigen::MatrixXd Rdekf::augmentedCovariance() const {
+  const Eigen::Index k = amb_.size();
+  Eigen::MatrixXd p(kRdekfStateSize + k, kRdekfStateSize + k);
+  p.topLeftCorner<kRdekfStateSize, kRdekfStateSize>() = p_;
+  p.topRightCorner(kRdekfStateSize, k) = p_xa_;
+  p.bottomLeftCorner(k, kRdekfStateSize) = p_xa_.transpose();
+  p.bottomRightCorner(k, k) = p_aa_;
+  return p;
+}
+
+SatelliteId Rdekf::ambiguitySatellite(int slot) const {
+  const AmbiguitySlot& s = slots_.at(static_cast<std::size_t>(slot));
+  return s.sat < 0 ? SatelliteId{} : s.id;
+}
+
+double Rdekf::ambiguitySigma(int slot) const { return std::sqrt(std::max(p_aa_(slot, slot), 0.0)); }
+
+void Rdekf::resetAmbiguitySlot(int slot, double value) {
+  // A new arc: a state independent of everything before (variance sigma0^2).
+  amb_[slot] = value;
+  p_xa_.col(slot).setZero();
+  p_aa_.row(slot).setZero();
+  p_aa_.col(slot).setZero();
+  p_aa_(slot, slot) = config_.ambiguity.sigma0_m * config_.ambiguity.sigma0_m;
+  last_resets_.push_back(slot);
 }
 
 StateItrf Rdekf::orbitItrf() const { return {x_.segment<3>(kIdxPos), x_.segment<3>(kIdxVel)}; }
@@ -242,6 +294,11 @@ void Rdekf::predictStep(double h, RdekfMatrix* phi_out) {
     p_ = phi * p_ * phi.transpose() + processNoise(h);
     p_ = 0.5 * (p_ + p_.transpose());
   }
+  if (!slots_.empty()) {
+    // Ambiguities are constant (Phi_a = I): P_xa <- Phi P_xa, P_aa + Q_a.
+    p_xa_ = phi * p_xa_;
+    if (config_.ambiguity.psd_m2ps > 0.0) p_aa_.diagonal().array() += config_.ambiguity.psd_m2ps * h;
+  }
   tau_ += h;
   ++counters_.steps;
   if (phi_out != nullptr) *phi_out = phi;
@@ -270,6 +327,7 @@ UpdateResult Rdekf::update(const MeasurementEpoch& epoch) {
     throw Error(ErrorCode::kInvalidArgument, "RDEKF: measurement epoch is not at the filter time (predict first)",
                 ErrorContext{"", 0, 0, "epoch.t", frame_.instant(tau_).toIso8601(6), epoch.t.toIso8601(6)});
   }
+  if (!slots_.empty()) return updateWithAmbiguities(epoch);
   const RobustnessConfig& rb = config_.robust;
   const std::size_t n_all = epoch.pseudoranges.size();
   UpdateResult res;
@@ -583,6 +641,332 @@ UpdateResult Rdekf::update(const MeasurementEpoch& epoch) {
 
   if (res.outcome != EpochOutcome::kTooFewSatellites && n_used > 0) {
     nis_window_[nis_next_] = res.nis / n_used;
+    nis_next_ = (nis_next_ + 1) % nis_window_.size();
+    nis_count_ = std::min(nis_count_ + 1, nis_window_.size());
+  }
+  return res;
+}
+
+// The GRAPHIC update (AmbiguityConfig; rdekf_config.h) on the augmented
+// state [x; a]: per satellite a GRAPHIC row
+//   G_i = |r_s,i - r_rx| + c b + a_slot(i),  H_i = [H_x,i, e_slot(i)^T],
+// and, when sigma_code_m > 0, a C1 code row [H_x,i, 0]. The same robustness
+// as update() except the prior inflation and the clock-jump reset (both
+// assume that the code alone fixes the clock): chi-square gate per row,
+// Baarda w-test exclusion, NIS epoch rejection; a refused GRAPHIC row
+// marks its arc suspect (a cycle slip the flags did not show), so that it
+// starts again at the next epoch.
+UpdateResult Rdekf::updateWithAmbiguities(const MeasurementEpoch& epoch) {
+  const RobustnessConfig& rb = config_.robust;
+  const AmbiguityConfig& ac = config_.ambiguity;
+  const int n_slots = ambiguitySlots();
+  const int dim = kRdekfStateSize + n_slots;
+  const std::size_t n_all = epoch.pseudoranges.size();
+  UpdateResult res;
+  res.tracked = static_cast<int>(n_all);
+  res.residuals.resize(n_all);
+  ++counters_.epochs_processed;
+  last_resets_.clear();
+
+  const Eigen::Vector3d r = x_.segment<3>(kIdxPos), v = x_.segment<3>(kIdxVel);
+  const Eigen::Vector3d w(0.0, 0.0, frame_.earthRotationRate());
+  const Eigen::Vector3d v_inertial = v + w.cross(r);
+  const Eigen::Vector3d up = r.normalized();
+  const double b_s = x_[kIdxClockBias] / gps::kSpeedOfLight;
+  Eigen::Vector3d r_rx = config_.clock_offset_in_geometry ? Eigen::Vector3d(r - v_inertial * b_s) : r;
+  r_rx += config_.antenna_up_m * up;
+  const double sigma_g0 = ac.sigma_graphic_m > 0.0 ? ac.sigma_graphic_m : config_.sigma_pseudorange_m;
+  constexpr double kMinWeightElevation = 5.0 * 3.14159265358979323846 / 180.0;
+
+  // Geometry of every observation (Eqs. 3.11-3.13, as update()).
+  struct Geo {
+    bool ok = false;
+    Eigen::Matrix<double, 1, kRdekfStateSize> h = Eigen::Matrix<double, 1, kRdekfStateSize>::Zero();
+    double rho_hat = 0.0;  // |r_s - r_rx| + c b [m]
+    double weight = 1.0;   // sigma(e) / sigma_zenith
+    int slot = -1;         // ambiguity slot of the GRAPHIC row, -1 = none
+  };
+  std::vector<Geo> geo(n_all);
+  for (std::size_t i = 0; i < n_all; ++i) {
+    const PseudorangeObservation& o = epoch.pseudoranges[i];
+    SatelliteResidual& sr = res.residuals[i];
+    sr.sat = o.sat;
+    const Eigen::Vector3d d = o.r_sat_itrf_m - r_rx;
+    const double rho_geo = d.norm();
+    if (!std::isfinite(o.pseudorange_m) || !o.r_sat_itrf_m.allFinite() || rho_geo < 1e5 || o.pseudorange_m < 1e5 ||
+        o.pseudorange_m > 1e8) {
+      sr.status = ObservationStatus::kInvalid;
+      ++res.masked;
+      continue;
+    }
+    const Eigen::Vector3d l = d / rho_geo;
+    sr.elevation_rad = std::asin(std::clamp(l.dot(up), -1.0, 1.0));
+    Geo& g = geo[i];
+    g.h.segment<3>(kIdxPos) = -l.transpose();
+    if (config_.clock_offset_in_geometry) {
+      g.h.segment<3>(kIdxVel) = b_s * l.transpose();
+      g.h(kIdxClockBias) = 1.0 + l.dot(v_inertial) / gps::kSpeedOfLight;
+    } else {
+      g.h(kIdxClockBias) = 1.0;
+    }
+    g.rho_hat = rho_geo + x_[kIdxClockBias];
+    if (ac.elevation_weighting) {
+      const double se = std::sin(std::max(sr.elevation_rad, kMinWeightElevation));
+      g.weight = std::sqrt(0.5 + 0.5 / (se * se));
+    }
+    if (sr.elevation_rad < rb.elevation_mask_rad) {
+      sr.status = ObservationStatus::kBelowMask;
+      ++res.masked;
+      continue;
+    }
+    g.ok = true;
+  }
+
+  // Arcs: find each GRAPHIC observation's slot, start new arcs (the
+  // re-initialisations change P before any row is formed).
+  for (std::size_t i = 0; i < n_all; ++i) {
+    const PseudorangeObservation& o = epoch.pseudoranges[i];
+    Geo& g = geo[i];
+    if (!g.ok || !std::isfinite(o.graphic_m)) continue;
+    const int sat = o.sat.index();
+    int slot = -1;
+    for (int j = 0; j < n_slots; ++j) {
+      if (slots_[static_cast<std::size_t>(j)].sat == sat) slot = j;
+    }
+    const double gc = o.graphic_m - o.pseudorange_m;  // (L1 - C1) / 2: -I + A/2 + noise
+    bool new_arc = slot < 0 || o.phase_slip;
+    if (slot >= 0) {
+      const AmbiguitySlot& a = slots_[static_cast<std::size_t>(slot)];
+      new_arc = new_arc || tau_ - a.last_tau > ac.max_gap_s || std::abs(gc - a.last_gc_m) > ac.code_phase_jump_m ||
+                a.suspect;
+    }
+    if (slot < 0) {
+      // A free slot: never used, or its satellite unseen for longer than
+      // max_gap_s (the oldest first).
+      double oldest = std::numeric_limits<double>::infinity();
+      for (int j = 0; j < n_slots; ++j) {
+        const AmbiguitySlot& a = slots_[static_cast<std::size_t>(j)];
+        const double seen = a.sat < 0 ? -std::numeric_limits<double>::infinity() : a.last_tau;
+        if ((a.sat < 0 || tau_ - a.last_tau > ac.max_gap_s) && seen < oldest) {
+          oldest = seen;
+          slot = j;
+        }
+      }
+      if (slot < 0) continue;  // every slot busy: this satellite gives no GRAPHIC row
+    }
+    if (new_arc) resetAmbiguitySlot(slot, o.graphic_m - g.rho_hat);
+    AmbiguitySlot& a = slots_[static_cast<std::size_t>(slot)];
+    a.sat = sat;
+    a.id = o.sat;
+    a.last_tau = tau_;
+    a.last_gc_m = gc;
+    a.suspect = false;
+    g.slot = slot;
+  }
+
+  // The augmented prior.
+  Eigen::VectorXd x_prior(dim);
+  x_prior.head<kRdekfStateSize>() = x_;
+  x_prior.tail(n_slots) = amb_;
+  Eigen::MatrixXd p_prior = augmentedCovariance();
+  reset_x_ = x_prior;
+  reset_p_ = p_prior;
+
+  // Rows: GRAPHIC (with its slot) and optionally C1 code.
+  struct ARow {
+    int obs = 0;
+    bool graphic = false;
+    Eigen::RowVectorXd h;
+    double nu = 0.0, r = 0.0, s = 0.0;
+  };
+  std::vector<ARow> rows;
+  for (std::size_t i = 0; i < n_all; ++i) {
+    const Geo& g = geo[i];
+    if (!g.ok) continue;
+    const PseudorangeObservation& o = epoch.pseudoranges[i];
+    auto add = [&](bool graphic, double value, double sigma) {
+      ARow row;
+      row.obs = static_cast<int>(i);
+      row.graphic = graphic;
+      row.h = Eigen::RowVectorXd::Zero(dim);
+      row.h.head<kRdekfStateSize>() = g.h;
+      row.nu = value - g.rho_hat;
+      if (graphic) {
+        row.h(kRdekfStateSize + g.slot) = 1.0;
+        row.nu -= amb_[g.slot];
+      }
+      const double sd = (o.sigma_m > 0.0 && !graphic ? o.sigma_m : sigma) * g.weight;
+      row.r = sd * sd;
+      row.s = (row.h * p_prior * row.h.transpose())(0, 0) + row.r;
+      rows.push_back(std::move(row));
+    };
+    if (g.slot >= 0) add(true, o.graphic_m, sigma_g0);
+    if (ac.sigma_code_m > 0.0) add(false, o.pseudorange_m, ac.sigma_code_m);
+  }
+  // The residual reported per satellite: its GRAPHIC row, else its code row.
+  std::vector<int> shown(n_all, -1);
+  for (std::size_t j = 0; j < rows.size(); ++j) {
+    const auto i = static_cast<std::size_t>(rows[j].obs);
+    if (shown[i] < 0 || rows[j].graphic) shown[i] = static_cast<int>(j);
+  }
+  std::vector<int> used;  // row indices
+  std::vector<char> row_status(rows.size(), 0);  // 0 used, 1 gated, 2 excluded
+  for (std::size_t j = 0; j < rows.size(); ++j) {
+    if (rows[j].nu * rows[j].nu <= rb.innovation_gate_chi2 * rows[j].s) {
+      used.push_back(static_cast<int>(j));
+    } else {
+      row_status[j] = 1;
+    }
+  }
+  auto satellitesOf = [&](const std::vector<int>& idx) {
+    std::vector<int> obs;
+    for (int j : idx) obs.push_back(rows[static_cast<std::size_t>(j)].obs);
+    std::sort(obs.begin(), obs.end());
+    return static_cast<int>(std::unique(obs.begin(), obs.end()) - obs.begin());
+  };
+
+  bool accepted = false, rejected = false;
+  Eigen::MatrixXd h, k, s_inv;
+  Eigen::VectorXd nu, rdiag, dx;
+  int excluded_rows = 0;
+  while (true) {
+    const int n = static_cast<int>(used.size());
+    if (satellitesOf(used) < rb.min_satellites) break;
+    h.resize(n, dim);
+    nu.resize(n);
+    rdiag.resize(n);
+    for (int j = 0; j < n; ++j) {
+      const ARow& row = rows[static_cast<std::size_t>(used[j])];
+      h.row(j) = row.h;
+      nu[j] = row.nu;
+      rdiag[j] = row.r;
+    }
+    const Eigen::MatrixXd ph = p_prior * h.transpose();
+    Eigen::MatrixXd s = h * ph;
+    s.diagonal() += rdiag;
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(s);
+    if (ldlt.info() != Eigen::Success) break;
+    s_inv = ldlt.solve(Eigen::MatrixXd::Identity(n, n));
+    k = ph * s_inv;
+    dx = k * nu;
+    res.nis = nu.dot(s_inv * nu);
+    const double nis_limit = chiSquareQuantile(n, rb.epoch_nis_z);
+    const Eigen::VectorXd e = nu - h * dx;
+    int worst = -1;
+    double worst_w = 0.0;
+    for (int j = 0; j < n; ++j) {
+      const double c = rdiag[j] * rdiag[j] * s_inv(j, j);
+      const double wj = std::abs(e[j]) / std::sqrt(std::max(c, 1e-30));
+      if (wj > worst_w) {
+        worst_w = wj;
+        worst = j;
+      }
+    }
+    if (worst_w > rb.postfit_w_threshold) {
+      std::vector<int> rest = used;
+      rest.erase(rest.begin() + worst);
+      if (excluded_rows < rb.max_exclusions_per_epoch && satellitesOf(rest) >= rb.min_satellites) {
+        row_status[static_cast<std::size_t>(used[worst])] = 2;
+        ++excluded_rows;
+        used = std::move(rest);
+        continue;
+      }
+      rejected = true;
+      break;
+    }
+    if (res.nis > nis_limit) {
+      rejected = true;
+      break;
+    }
+    accepted = true;
+    break;
+  }
+
+  // Refused GRAPHIC rows: their arcs start again at the next epoch.
+  for (std::size_t j = 0; j < rows.size(); ++j) {
+    if (rows[j].graphic && row_status[j] != 0) {
+      slots_[static_cast<std::size_t>(geo[static_cast<std::size_t>(rows[j].obs)].slot)].suspect = true;
+    }
+  }
+  for (std::size_t i = 0; i < n_all; ++i) {
+    const int j = shown[i];
+    SatelliteResidual& sr = res.residuals[i];
+    if (j < 0) {
+      if (geo[i].ok) {
+        sr.status = ObservationStatus::kBelowMask;  // no row: no phase and no code row, or no slot
+        ++res.masked;
+      }
+      continue;
+    }
+    const ARow& row = rows[static_cast<std::size_t>(j)];
+    sr.prefit_m = sr.postfit_m = row.nu;
+    sr.normalized = row.nu / std::sqrt(row.s);
+    // A satellite counts as used when any of its rows is; else by its worst refusal.
+    int best = 3;
+    for (std::size_t m = 0; m < rows.size(); ++m) {
+      if (rows[m].obs != static_cast<int>(i)) continue;
+      const int st = row_status[m] == 0 ? 0 : (row_status[m] == 2 ? 1 : 2);
+      best = std::min(best, st);
+    }
+    sr.status = best == 0 ? ObservationStatus::kUsed : (best == 1 ? ObservationStatus::kExcluded : ObservationStatus::kGated);
+    if (sr.status == ObservationStatus::kGated) ++res.gated;
+    if (sr.status == ObservationStatus::kExcluded) ++res.excluded;
+  }
+
+  const int n_used_rows = static_cast<int>(used.size());
+  if (accepted) {
+    const Eigen::VectorXd x_post = x_prior + dx;
+    // Joseph form (as update()).
+    const Eigen::MatrixXd ikh = Eigen::MatrixXd::Identity(dim, dim) - k * h;
+    Eigen::MatrixXd p_post = ikh * p_prior * ikh.transpose() + k * rdiag.asDiagonal() * k.transpose();
+    p_post = 0.5 * (p_post + p_post.transpose());
+    x_ = x_post.head<kRdekfStateSize>();
+    amb_ = x_post.tail(n_slots);
+    p_ = p_post.topLeftCorner<kRdekfStateSize, kRdekfStateSize>();
+    p_xa_ = p_post.topRightCorner(kRdekfStateSize, n_slots);
+    p_aa_ = p_post.bottomRightCorner(n_slots, n_slots);
+    res.outcome = EpochOutcome::kUpdated;
+    const Eigen::VectorXd e = nu - h * dx;
+    res.prefit_rms_m = std::sqrt(nu.squaredNorm() / n_used_rows);
+    res.postfit_rms_m = std::sqrt(e.squaredNorm() / n_used_rows);
+    for (std::size_t i = 0; i < n_all; ++i) {
+      if (shown[i] < 0) continue;
+      const ARow& row = rows[static_cast<std::size_t>(shown[i])];
+      res.residuals[i].postfit_m = row.nu - (row.h * dx)(0, 0);
+    }
+    for (std::size_t i = 0; i < n_all; ++i) {
+      if (res.residuals[i].status == ObservationStatus::kUsed && shown[i] >= 0) ++res.used;
+    }
+    ++counters_.epochs_updated;
+    consecutive_rejected_ = 0;
+  } else {
+    // The re-initialised arcs keep their new values (the prior after the resets).
+    x_ = x_prior.head<kRdekfStateSize>();
+    amb_ = x_prior.tail(n_slots);
+    res.used = 0;
+    for (std::size_t i = 0; i < n_all; ++i) {
+      if (res.residuals[i].status == ObservationStatus::kUsed) res.residuals[i].status = ObservationStatus::kEpochRejected;
+    }
+    if (rejected) {
+      res.outcome = EpochOutcome::kRejected;
+      ++counters_.epochs_rejected;
+      ++consecutive_rejected_;
+    } else {
+      res.outcome = EpochOutcome::kTooFewSatellites;
+      ++counters_.epochs_too_few;
+      if (res.gated + res.excluded > 0) ++consecutive_rejected_;
+    }
+    double pre = 0.0;
+    for (const ARow& row : rows) pre += row.nu * row.nu;
+    res.prefit_rms_m = rows.empty() ? 0.0 : std::sqrt(pre / static_cast<double>(rows.size()));
+    res.postfit_rms_m = res.prefit_rms_m;
+  }
+  counters_.pseudoranges_used += res.used;
+  counters_.pseudoranges_gated += res.gated;
+  counters_.pseudoranges_excluded += res.excluded;
+  counters_.pseudoranges_masked += res.masked;
+  if (res.outcome != EpochOutcome::kTooFewSatellites && n_used_rows > 0) {
+    nis_window_[nis_next_] = res.nis / n_used_rows;
     nis_next_ = (nis_next_ + 1) % nis_window_.size();
     nis_count_ = std::min(nis_count_ + 1, nis_window_.size());
   }

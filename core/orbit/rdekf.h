@@ -60,6 +60,11 @@ struct PseudorangeObservation {
   // observables), NaN otherwise: a jump flags a cycle slip.
   double geometry_free_phase_m = std::numeric_limits<double>::quiet_NaN();
   bool phase_slip = false;  // loss-of-lock indicator (bit 0) on a phase used
+  // GRAPHIC (C1 + L1 phase) / 2, corrected for the satellite clock like the
+  // code [m]: free of the first-order ionosphere, ambiguous by a constant
+  // per tracking arc (rdekf_config.h, AmbiguityConfig). NaN unless the
+  // observable is "graphic"; used only with RdekfConfig::ambiguity.enabled.
+  double graphic_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 // All pseudoranges of one receiver epoch.
@@ -182,7 +187,29 @@ class Rdekf {
   // The 12x12 process noise of a step of length h at the current state.
   RdekfMatrix processNoise(double h) const;
 
+  // GRAPHIC float ambiguities (RdekfConfig::ambiguity; rdekf_config.h).
+  // Number of ambiguity states, 0 when off.
+  int ambiguitySlots() const { return static_cast<int>(amb_.size()); }
+  // [x; a] (12 + ambiguitySlots()) and its covariance: what the RTS
+  // smoother of rdekf_run.cpp stores in the GRAPHIC mode.
+  Eigen::VectorXd augmentedState() const;
+  Eigen::MatrixXd augmentedCovariance() const;
+  // Slots that the last update() re-initialised (new arcs), and the
+  // augmented state and covariance right after that (before the
+  // measurement update): a re-initialisation is a transition with a zero
+  // row for the slot, which the smoother must see as its own record.
+  const std::vector<int>& lastAmbiguityResets() const { return last_resets_; }
+  const Eigen::VectorXd& lastResetState() const { return reset_x_; }
+  const Eigen::MatrixXd& lastResetCovariance() const { return reset_p_; }
+  // The satellite whose arc a slot holds (kind: system GPS, prn 0 = free).
+  SatelliteId ambiguitySatellite(int slot) const;
+  // Ambiguity a_j = A_j / 2 of a slot [m] and its std [m].
+  double ambiguity(int slot) const { return amb_[slot]; }
+  double ambiguitySigma(int slot) const;
+
  private:
+  UpdateResult updateWithAmbiguities(const MeasurementEpoch& epoch);
+  void resetAmbiguitySlot(int slot, double value);
   RdekfConfig config_;
   ArcFrame frame_;
   FilterDynamics dynamics_;
@@ -201,6 +228,23 @@ class Rdekf {
   std::size_t nis_next_ = 0;
   std::size_t nis_count_ = 0;
   int consecutive_rejected_ = 0;
+  // GRAPHIC ambiguities: per slot the satellite (-1 = free), when last
+  // seen [s since frame epoch], the last G - C1 [m] and whether the last
+  // epoch refused its measurement (gate / w-test: a new arc next time).
+  struct AmbiguitySlot {
+    int sat = -1;  // SatelliteId::index()
+    SatelliteId id{};
+    double last_tau = 0.0;
+    double last_gc_m = 0.0;
+    bool suspect = false;
+  };
+  std::vector<AmbiguitySlot> slots_;
+  Eigen::VectorXd amb_;   // a [m]
+  Eigen::MatrixXd p_xa_;  // 12 x K cross-covariance
+  Eigen::MatrixXd p_aa_;  // K x K
+  std::vector<int> last_resets_;
+  Eigen::VectorXd reset_x_;
+  Eigen::MatrixXd reset_p_;
 };
 
 }  // namespace ogns::orbit

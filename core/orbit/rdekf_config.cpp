@@ -108,6 +108,18 @@ void RdekfConfig::validate() const {
                 "rejected-epoch count >= 1",
                 ErrorContext{"", 0, 0, "robust", "counts >= 0 / >= 1", ""});
   }
+  if (ambiguity.enabled) {
+    if (ambiguity.slots < 1 || ambiguity.slots > kMaxAmbiguitySlots) {
+      throw Error(ErrorCode::kInvalidArgument, "RDEKF configuration: ambiguity.slots must be in 1..12",
+                  ErrorContext{"", 0, 0, "ambiguity.slots", "1..12", std::to_string(ambiguity.slots)});
+    }
+    requirePositive(ambiguity.sigma0_m, "ambiguity.sigma0_m");
+    requireNonNegative(ambiguity.psd_m2ps, "ambiguity.psd_m2ps");
+    requirePositive(ambiguity.max_gap_s, "ambiguity.max_gap_s");
+    requirePositive(ambiguity.code_phase_jump_m, "ambiguity.code_phase_jump_m");
+    requireNonNegative(ambiguity.sigma_graphic_m, "ambiguity.sigma_graphic_m");
+    requireNonNegative(ambiguity.sigma_code_m, "ambiguity.sigma_code_m");
+  }
   if (estimate_drag && !force_model.drag) {
     throw Error(ErrorCode::kInvalidArgument,
                 "RDEKF configuration: estimate_drag needs a force model with drag (e.g. --model "
@@ -130,7 +142,16 @@ std::string RdekfConfig::describe() const {
                 stm == StmMethod::kTaylor2 ? "Taylor (Eq. 3.10)" : "variational", step_s, noise_text.c_str(),
                 sigma_pseudorange_m, estimate_drag ? ", B estimated" : "",
                 empirical.enabled ? ", empirical accelerations" : "");
-  return buf;
+  std::string out = buf;
+  if (ambiguity.enabled) {
+    std::snprintf(buf, sizeof buf, ", GRAPHIC float ambiguities (%d slots, sigma_G %.3g m%s, C1 code %s)",
+                  ambiguity.slots, ambiguity.sigma_graphic_m > 0.0 ? ambiguity.sigma_graphic_m : sigma_pseudorange_m,
+                  ambiguity.elevation_weighting ? " elevation-weighted" : "",
+                  ambiguity.sigma_code_m > 0.0 ? (std::to_string(ambiguity.sigma_code_m).substr(0, 4) + " m").c_str()
+                                               : "not used");
+    out += buf;
+  }
+  return out;
 }
 
 }  // namespace ogns::orbit

@@ -135,6 +135,47 @@ struct RobustnessConfig {
   double elevation_mask_rad = -1.5707963267948966;
 };
 
+// Float carrier-phase ambiguities for the single-frequency GRAPHIC
+// measurement (Yunck 1993, "Coping with the atmosphere and ionosphere in
+// precise satellite and ground positioning", AGU Geophys. Monogr. 73;
+// Montenbruck & Gill 2000, Sec. 6.2.3; Montenbruck, Ramos-Bosch &
+// Hernandez-Pajares / Montenbruck et al. 2003-2005 for CHAMP and GRACE
+// single-frequency reduced-dynamic POD):
+//   G = (C1 + Phi_L1) / 2 = rho + c (b - b_s) + A/2 + (e_C1 + e_L1) / 2,
+// where the first-order ionosphere, +I in the code and -I in the phase,
+// cancels; A = lambda_1 N + phase/code biases is constant over a continuous
+// tracking arc. The filter appends one float ambiguity state a_j = A_j / 2
+// per receiver "slot" (at most kMaxAmbiguitySlots, the channels of a
+// receiver), assigned to a satellite's arc; a new arc (first sighting,
+// loss-of-lock flag, a gap longer than max_gap_s, a jump of G - C1, or a
+// measurement that the gate/w-test refused) re-initialises the slot's state
+// at the epoch's G residual with variance sigma0^2 and no correlation. The
+// C1 code itself can be used alongside with its own (iono-inflated) sigma,
+// which gives the clock and the orbit an absolute anchor while the
+// ambiguities converge. Only for observations with a GRAPHIC value
+// (PseudorangeObservation::graphic_m); enabled = false leaves the filter
+// exactly as without (the thesis's and the dual-frequency set-ups).
+inline constexpr int kMaxAmbiguitySlots = 12;
+struct AmbiguityConfig {
+  bool enabled = false;
+  int slots = kMaxAmbiguitySlots;  // ambiguity states (<= kMaxAmbiguitySlots)
+  double sigma0_m = 30.0;          // std of a new arc's ambiguity a = A/2 [m] (nearly diffuse)
+  double psd_m2ps = 0.0;           // random walk of a [m^2/s] (0: constant over the arc)
+  double max_gap_s = 25.0;         // an arc unseen for longer ends [s] (2.5 x the 10 s interval)
+  double code_phase_jump_m = 4.0;  // |(G - C1) - previous| beyond this: cycle slip, new arc [m]
+  // Sigma of the GRAPHIC measurement at zenith [m] (half the code noise plus
+  // the broadcast orbit/clock error); 0 = RdekfConfig::sigma_pseudorange_m.
+  double sigma_graphic_m = 0.0;
+  // Sigma of the C1 code used alongside [m] (its unmodelled ionosphere is
+  // ~1-5 m at 470 km); 0 = GRAPHIC only.
+  double sigma_code_m = 0.0;
+  // Elevation weighting sigma(e) = sigma_zenith sqrt(1/2 + 1/(2 sin^2 e))
+  // with e clamped to >= 5 deg (the sigma^2 = a^2 + b^2 / sin^2 e form of
+  // RTKLIB's and Bernese's weighting, normalised to sigma_zenith at 90 deg;
+  // e above the receiver's local horizontal plane).
+  bool elevation_weighting = true;
+};
+
 struct RdekfConfig {
   // Prediction model (Cowell, RK4 in Eci; thesis Sec. 3.4.1). TB and TBJ2
   // without drag run on the lean closed-form fields; everything else through
@@ -173,6 +214,9 @@ struct RdekfConfig {
   double antenna_up_m = 0.0;
 
   RobustnessConfig robust{};
+
+  // GRAPHIC float ambiguities (single frequency); off by default.
+  AmbiguityConfig ambiguity{};
 
   // Defaults tuned for a force model (process noise from its measured
   // accuracy, see rdekf_config.cpp) and a pseudorange noise [m].

@@ -14,6 +14,7 @@ const char* pseudorangeObservableName(PseudorangeObservable o) {
     case PseudorangeObservable::kP1: return "p1";
     case PseudorangeObservable::kIonoFreeP1P2: return "if-p1p2";
     case PseudorangeObservable::kIonoFreeC1P2: return "if-c1p2";
+    case PseudorangeObservable::kGraphicC1: return "graphic";
   }
   return "?";
 }
@@ -23,8 +24,9 @@ PseudorangeObservable parsePseudorangeObservable(const std::string& name) {
   if (name == "p1") return PseudorangeObservable::kP1;
   if (name == "if" || name == "if-p1p2") return PseudorangeObservable::kIonoFreeP1P2;
   if (name == "if-c1p2") return PseudorangeObservable::kIonoFreeC1P2;
+  if (name == "graphic") return PseudorangeObservable::kGraphicC1;
   throw Error(ErrorCode::kInvalidArgument, "unknown pseudorange observable '" + name + "'",
-              ErrorContext{"", 0, 0, "observable", "c1, p1, if-p1p2 (or if), if-c1p2", name});
+              ErrorContext{"", 0, 0, "observable", "c1, p1, if-p1p2 (or if), if-c1p2, graphic", name});
 }
 
 MeasurementBuilder::MeasurementBuilder(const ObservationHeader& header, const EphemerisSource& ephemeris,
@@ -49,6 +51,18 @@ MeasurementBuilder::MeasurementBuilder(const ObservationHeader& header, const Ep
       options_.sensor.signal = GpsSignal::kL1CA;
       phase_a_ = phaseSlot(Signal::kL1Ca);
       if (phase_a_ < 0) phase_a_ = phaseSlot(Signal::kL1P);
+      break;
+    case PseudorangeObservable::kGraphicC1:
+      slot_a_ = require(Signal::kL1Ca, "L1 C/A (C1)");
+      options_.sensor.signal = GpsSignal::kL1CA;
+      phase_a_ = phaseSlot(Signal::kL1Ca);
+      if (phase_a_ < 0) phase_a_ = phaseSlot(Signal::kL1P);
+      if (phase_a_ < 0) {
+        throw Error(ErrorCode::kUnprocessable,
+                    "the observation file has no GPS L1 carrier phase for observable graphic (C1 + L1) / 2 "
+                    "(choose c1 with --observable)",
+                    ErrorContext{"", 0, 0, "observable", "L1 phase (L1 / L1C)", "not in # / TYPES OF OBSERV"});
+      }
       break;
     case PseudorangeObservable::kP1:
       slot_a_ = require(Signal::kL1P, "L1 P (P1)");
@@ -153,6 +167,12 @@ bool MeasurementBuilder::build(const ObservationEpoch& in, MeasurementEpoch& out
     p.phase_m = phase_[k].phase_m + gps::kSpeedOfLight * o.sat_clock_s;
     p.geometry_free_phase_m = phase_[k].gf_m;
     p.phase_slip = phase_[k].slip;
+    if (options_.observable == PseudorangeObservable::kGraphicC1 && std::isfinite(p.phase_m)) {
+      // (C1 + Phi_L1) / 2 with both corrected for the satellite clock: the
+      // code's T_GD and the phase's lack of it differ by a constant, which
+      // the arc's ambiguity takes.
+      p.graphic_m = 0.5 * (p.pseudorange_m + p.phase_m);
+    }
     out.pseudoranges.push_back(p);
     ++stats_.usable;
   }

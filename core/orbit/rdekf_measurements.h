@@ -15,6 +15,12 @@
 //                  the first-order ionospheric delay (Misra & Enge 2011,
 //                  Eq. 5.12); noise ~3x that of P1; no T_GD
 //   kIonoFreeC1P2  the same with C1 for P1 (receivers without P1)
+//   kGraphicC1     single frequency: the C1 code as for kC1, plus the GRAPHIC
+//                  combination (C1 + lambda_1 L1) / 2 (Yunck 1993;
+//                  Montenbruck & Gill 2000, Sec. 6.2.3) in graphic_m, free of
+//                  the first-order ionosphere and ambiguous per arc: the
+//                  RDEKF estimates the ambiguities (AmbiguityConfig). Needs
+//                  the L1 carrier phase.
 // Satellites missing the observable, without ephemeris, or with an absurd
 // pseudorange are left out and counted by reason (MeasurementBuildStats).
 // The carrier phase of the same combination (L1 for C1/P1, the L1/L2
@@ -35,8 +41,8 @@
 
 namespace ogns::orbit {
 
-enum class PseudorangeObservable { kC1, kP1, kIonoFreeP1P2, kIonoFreeC1P2 };
-// "c1", "p1", "if-p1p2", "if-c1p2".
+enum class PseudorangeObservable { kC1, kP1, kIonoFreeP1P2, kIonoFreeC1P2, kGraphicC1 };
+// "c1", "p1", "if-p1p2", "if-c1p2", "graphic".
 const char* pseudorangeObservableName(PseudorangeObservable o);
 // Parses the names above (also "if" = if-p1p2). Throws Error(kInvalidArgument).
 PseudorangeObservable parsePseudorangeObservable(const std::string& name);

@@ -29,11 +29,19 @@ bool hasPhasesFor(const ObservationContent& c, PseudorangeObservable o) {
     case PseudorangeObservable::kP1: return c.l1;
     case PseudorangeObservable::kIonoFreeP1P2:
     case PseudorangeObservable::kIonoFreeC1P2: return c.l1 && c.l2;
+    case PseudorangeObservable::kGraphicC1: return false;  // the phase is in the measurement: nothing to smooth
   }
   return false;
 }
 
 }  // namespace
+
+AmbiguityConfig recommendedAmbiguityConfig() {
+  AmbiguityConfig a;
+  a.enabled = true;
+  a.sigma_code_m = kGraphicCodeSigmaM;
+  return a;
+}
 
 const char* rdekfPresetName(RdekfPreset p) { return p == RdekfPreset::kThesis ? "thesis" : "recommended"; }
 
@@ -79,6 +87,7 @@ double defaultPseudorangeSigma(PseudorangeObservable o) {
     case PseudorangeObservable::kP1: return 1.5;
     case PseudorangeObservable::kIonoFreeP1P2:
     case PseudorangeObservable::kIonoFreeC1P2: return 2.0;
+    case PseudorangeObservable::kGraphicC1: return kGraphicSigmaM;
   }
   return 1.5;
 }
@@ -94,6 +103,10 @@ RdekfConfig RdekfMeasurementSetup::filterConfig(const ForceModelConfig& model, b
   RdekfConfig c = thesis_noise ? RdekfConfig::thesis(model, sigma_pseudorange_m)
                                : RdekfConfig::forModel(model, sigma_pseudorange_m);
   c.antenna_up_m = antenna_up_m;
+  if (observable == PseudorangeObservable::kGraphicC1) {
+    c.ambiguity = recommendedAmbiguityConfig();
+    c.ambiguity.sigma_graphic_m = sigma_pseudorange_m;
+  }
   return c;
 }
 
@@ -125,6 +138,9 @@ RdekfMeasurementSetup recommendedRdekfSetup(const ObservationContent& content, R
   } else if (content.p1 && content.p2) {
     s.observable = PseudorangeObservable::kIonoFreeP1P2;
     s.observable_reason = "P1 and P2 present";
+  } else if (content.c1 && content.l1) {
+    s.observable = PseudorangeObservable::kGraphicC1;
+    s.observable_reason = content.p2 ? "no P1; C1 and L1 present" : "single frequency with L1 phase";
   } else if (content.c1) {
     s.observable = PseudorangeObservable::kC1;
     s.observable_reason = content.p2 ? "no P1" : "single frequency";

@@ -10,7 +10,10 @@
 // 2010-07-27; bench/RESULTS.md, RDEKF section):
 //   observable  the P1/P2 ionosphere-free combination when the file has P1
 //               and P2 for GPS (removes the first-order ionosphere, ~1 m of
-//               radial bias at 470 km with C1), else C1, else P1;
+//               radial bias at 470 km with C1), else GRAPHIC (C1 + L1) / 2
+//               with float ambiguities when it has C1 and the L1 phase
+//               (single-frequency receivers; recommendedAmbiguityConfig),
+//               else C1, else P1;
 //   antenna     phase centre above the centre of mass along the local
 //               vertical: the file header's ANTENNA: DELTA H when it is not
 //               zero, else the satellite's known value (knownAntennaUpM),
@@ -63,6 +66,14 @@ std::optional<double> knownAntennaUpM(const std::string& satellite_name);
 // multipath + broadcast orbit/clock error + for C1/P1 the unmodelled
 // ionosphere; the combination triples the code noise).
 double defaultPseudorangeSigma(PseudorangeObservable o);
+
+// GRAPHIC (tuned on GRACE-A 2007-03-21 with C1/L1 only, bench/RESULTS.md,
+// "Single-frequency GRAPHIC" section): sigma of G at zenith [m] and of the
+// C1 code used alongside [m] (its unmodelled ionosphere).
+inline constexpr double kGraphicSigmaM = 0.5;
+inline constexpr double kGraphicCodeSigmaM = 5.0;
+// The float-ambiguity set-up for observable graphic (rdekf_config.h).
+AmbiguityConfig recommendedAmbiguityConfig();
 
 // What the caller fixes; unset = from the preset and the file.
 struct RdekfSetupOverrides {

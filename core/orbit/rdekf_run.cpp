@@ -105,11 +105,36 @@ RdekfRunResult runRdekf(const RdekfConfig& config, const ArcFrame& frame, const 
   const double tau_ic = frame.tau(initial.t);
   filter.initialize(tau_ic, initial.x, initial.p);
   std::optional<RtsSmoother<kRdekfStateSize>> smoother;
+  // GRAPHIC mode: the smoother runs on the state augmented by the
+  // ambiguities [x; a] (Phi_a = I; a new arc is a record whose transition
+  // has a zero row for its slot, so that no information crosses the reset).
+  constexpr int kAug = kRdekfStateSize + kMaxAmbiguitySlots;
+  using AugSmoother = RtsSmoother<kAug>;
+  using AugVec = AugSmoother::Vec;
+  using AugMat = AugSmoother::Mat;
+  std::optional<AugSmoother> aug;
+  const int n_amb = filter.ambiguitySlots();
+  auto augVec = [&](const Eigen::VectorXd& x) {
+    AugVec v = AugVec::Zero();
+    v.head(x.size()) = x;
+    return v;
+  };
+  auto augMat = [&](const Eigen::MatrixXd& p) {
+    AugMat m = AugMat::Zero();
+    m.topLeftCorner(p.rows(), p.cols()) = p;
+    return m;
+  };
   std::vector<std::size_t> record_of_output;
-  if (options.smooth) {
+  if (options.smooth && n_amb > 0) {
+    std::vector<int> active = filter.activeStates();
+    for (int i = 0; i < n_amb; ++i) active.push_back(kRdekfStateSize + i);
+    aug.emplace(active);
+    aug->start(filter.tau(), augVec(filter.augmentedState()), augMat(filter.augmentedCovariance()));
+  } else if (options.smooth) {
     smoother.emplace(filter.activeStates());
     smoother->start(filter.tau(), filter.state(), filter.covariance());
   }
+  const bool smoothing = smoother.has_value() || aug.has_value();
 
   const double tau_start = frame.tau(options.start);
   const double tau_stop = frame.tau(options.stop);
@@ -144,6 +169,13 @@ RdekfRunResult runRdekf(const RdekfConfig& config, const ArcFrame& frame, const 
     const auto epochs_n = static_cast<std::size_t>(result.epochs_scheduled);
     smoother->reserve(steps + epochs_n, epochs_n);
   }
+  if (aug) {
+    const double span_s = std::max(tau_stop - tau_ic, 0.0);
+    const double step = std::min(config.step_s, h_out);
+    const auto steps = static_cast<std::size_t>(std::ceil(span_s / step)) + 2;
+    const auto epochs_n = static_cast<std::size_t>(result.epochs_scheduled);
+    aug->reserve(steps + 2 * epochs_n, epochs_n);
+  }
 
   RdekfMatrix phi;
   auto predictTo = [&](double target) {
@@ -152,13 +184,19 @@ RdekfRunResult runRdekf(const RdekfConfig& config, const ArcFrame& frame, const 
     const int n = std::max(1, static_cast<int>(std::ceil(dspan / config.step_s - 1e-9)));
     const double h = dspan / n;
     for (int i = 0; i < n; ++i) {
-      filter.predictStep(h, smoother ? &phi : nullptr);
+      filter.predictStep(h, smoothing ? &phi : nullptr);
       if (smoother) smoother->predicted(filter.tau(), phi, filter.state(), filter.covariance());
+      if (aug) {
+        AugMat phi_a = AugMat::Identity();
+        phi_a.topLeftCorner<kRdekfStateSize, kRdekfStateSize>() = phi;
+        aug->predicted(filter.tau(), phi_a, augVec(filter.augmentedState()), augMat(filter.augmentedCovariance()));
+      }
     }
   };
   auto emit = [&](bool updated) {
     result.states.push_back(toOutput(filter.time(), filter.state(), filter.covariance(), updated));
     if (smoother) record_of_output.push_back(smoother->size() - 1);
+    if (aug) record_of_output.push_back(aug->size() - 1);
   };
 
   constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -187,9 +225,16 @@ RdekfRunResult runRdekf(const RdekfConfig& config, const ArcFrame& frame, const 
       rec.scheduled = true;
       rec.processed = true;
       rec.result = filter.update(work[e]);
+      if (aug && !filter.lastAmbiguityResets().empty()) {
+        // New arcs: a zero-length record whose transition forgets the slots.
+        AugMat phi_r = AugMat::Identity();
+        for (int slot : filter.lastAmbiguityResets()) phi_r(kRdekfStateSize + slot, kRdekfStateSize + slot) = 0.0;
+        aug->predicted(filter.tau(), phi_r, augVec(filter.lastResetState()), augMat(filter.lastResetCovariance()));
+      }
       if (rec.result.outcome == EpochOutcome::kUpdated) {
         updated = true;
         if (smoother) smoother->updated(filter.state(), filter.covariance());
+        if (aug) aug->updated(augVec(filter.augmentedState()), augMat(filter.augmentedCovariance()));
       }
       if (!options.store_residuals) {
         rec.result.residuals.clear();
@@ -214,6 +259,7 @@ RdekfRunResult runRdekf(const RdekfConfig& config, const ArcFrame& frame, const 
           }
           rec.reinitialised = true;
           if (smoother) smoother->start(filter.tau(), filter.state(), filter.covariance());
+          if (aug) aug->start(filter.tau(), augVec(filter.augmentedState()), augMat(filter.augmentedCovariance()));
         }
       }
       result.epochs.push_back(std::move(rec));
@@ -241,6 +287,16 @@ RdekfRunResult runRdekf(const RdekfConfig& config, const ArcFrame& frame, const 
       const std::size_t k = record_of_output[i];
       result.smoothed.push_back(
           toOutput(result.states[i].t, smoother->state(k), smoother->covariance(k), result.states[i].updated));
+    }
+  }
+  if (aug) {
+    aug->smooth();
+    result.smoothed.reserve(result.states.size());
+    for (std::size_t i = 0; i < result.states.size(); ++i) {
+      const std::size_t k = record_of_output[i];
+      const RdekfVector x = aug->state(k).head<kRdekfStateSize>();
+      const RdekfMatrix p = aug->covariance(k).topLeftCorner<kRdekfStateSize, kRdekfStateSize>();
+      result.smoothed.push_back(toOutput(result.states[i].t, x, p, result.states[i].updated));
     }
   }
   if (options.progress) options.progress(1.0);
