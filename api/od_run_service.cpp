@@ -89,7 +89,7 @@ Json fullConfiguration(const std::string& method, const Json& c) {
     // or the thesis's with preset = thesis; null = decided from the inputs
     // (the run's message and metrics say what was used).
     f["preset"] = pickString(c, "preset", "recommended", {"recommended", "thesis"});
-    f["observable"] = pickString(c, "observable", "auto", {"auto", "c1", "p1", "if-p1p2", "if-c1p2"});
+    f["observable"] = pickString(c, "observable", "auto", {"auto", "c1", "p1", "if-p1p2", "if-c1p2", "graphic"});
     if (auto v = optionalNumber(c, "sigma_pseudorange_m", 0.01, 1000)) f["sigma_pseudorange_m"] = *v;
     else f["sigma_pseudorange_m"] = nullptr;
     if (auto v = optionalNumber(c, "antenna_up_m", -10, 10)) f["antenna_up_m"] = *v;

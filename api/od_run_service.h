@@ -19,7 +19,7 @@
 //          (auto), ephemeris broadcast|precise (broadcast), raim (true),
 //          elevation_mask_deg, fit_margin_s (60)
 //   rdekf: force_model tb|tbj2|zonal|NxM (tbj2), preset recommended|thesis (recommended),
-//          observable auto|c1|p1|if-p1p2|if-c1p2 (auto), antenna_up_m, carrier_smoothing_s,
+//          observable auto|c1|p1|if-p1p2|if-c1p2|graphic (auto), antenna_up_m, carrier_smoothing_s,
 //          sigma_pseudorange_m: unset = the recommended measurement set-up for the stored
 //          observations and the satellite (core/orbit/rdekf_recommended.h: if-p1p2 when P1
 //          and P2 are stored, else c1; GRACE A/B antenna 0.45 m; smoothing 300 s when the

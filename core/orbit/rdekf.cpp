@@ -672,9 +672,59 @@ UpdateResult Rdekf::updateWithAmbiguities(const MeasurementEpoch& epoch) {
   const Eigen::Vector3d w(0.0, 0.0, frame_.earthRotationRate());
   const Eigen::Vector3d v_inertial = v + w.cross(r);
   const Eigen::Vector3d up = r.normalized();
+  auto receptionPoint = [&]() {
+    const double b = x_[kIdxClockBias] / gps::kSpeedOfLight;
+    Eigen::Vector3d p = config_.clock_offset_in_geometry ? Eigen::Vector3d(r - v_inertial * b) : r;
+    return Eigen::Vector3d(p + config_.antenna_up_m * up);
+  };
+  // Receiver clock jump (a millisecond step of the receiver's steering):
+  // every C1 innovation outside its gate by a common offset that the clock
+  // prediction cannot explain -> move the clock by the median offset (twice:
+  // the new clock also moves the reception point), forget its covariance,
+  // and start every arc again (the phases may or may not jump with it).
+  {
+    const double sigma_code = ac.sigma_code_m > 0.0 ? ac.sigma_code_m : 5.0;
+    const double sigma_clock = std::sqrt(std::max(p_(kIdxClockBias, kIdxClockBias), 0.0));
+    auto codeInnovations = [&](bool& all_outside) {
+      const Eigen::Vector3d rx = receptionPoint();
+      std::vector<double> nus;
+      all_outside = true;
+      for (const PseudorangeObservation& o : epoch.pseudoranges) {
+        if (!std::isfinite(o.pseudorange_m) || !o.r_sat_itrf_m.allFinite()) continue;
+        const double rho = (o.r_sat_itrf_m - rx).norm();
+        if (rho < 1e5 || o.pseudorange_m < 1e5 || o.pseudorange_m > 1e8) continue;
+        const double nu = o.pseudorange_m - rho - x_[kIdxClockBias];
+        const double s = p_(kIdxClockBias, kIdxClockBias) + p_.topLeftCorner<3, 3>().trace() + sigma_code * sigma_code;
+        if (nu * nu <= rb.innovation_gate_chi2 * s) all_outside = false;
+        nus.push_back(nu);
+      }
+      return nus;
+    };
+    bool all_outside = false;
+    std::vector<double> nus = codeInnovations(all_outside);
+    if (all_outside && static_cast<int>(nus.size()) >= rb.min_satellites &&
+        std::abs(median(nus)) > rb.clock_jump_sigma * sigma_clock) {
+      const double cb_before = x_[kIdxClockBias];
+      x_[kIdxClockBias] += median(nus);
+      nus = codeInnovations(all_outside);
+      x_[kIdxClockBias] += median(nus);
+      nus = codeInnovations(all_outside);
+      if (!all_outside) {
+        const double jump = x_[kIdxClockBias] - cb_before;
+        p_.row(kIdxClockBias).setZero();
+        p_.col(kIdxClockBias).setZero();
+        p_(kIdxClockBias, kIdxClockBias) = std::max(jump * jump, 1.0e6);
+        p_xa_.row(kIdxClockBias).setZero();
+        for (AmbiguitySlot& a : slots_) a.suspect = true;
+        res.clock_reset = true;
+        ++counters_.clock_resets;
+      } else {
+        x_[kIdxClockBias] = cb_before;  // not a clock jump: leave it to the gate
+      }
+    }
+  }
   const double b_s = x_[kIdxClockBias] / gps::kSpeedOfLight;
-  Eigen::Vector3d r_rx = config_.clock_offset_in_geometry ? Eigen::Vector3d(r - v_inertial * b_s) : r;
-  r_rx += config_.antenna_up_m * up;
+  const Eigen::Vector3d r_rx = receptionPoint();
   const double sigma_g0 = ac.sigma_graphic_m > 0.0 ? ac.sigma_graphic_m : config_.sigma_pseudorange_m;
   constexpr double kMinWeightElevation = 5.0 * 3.14159265358979323846 / 180.0;
 

@@ -62,12 +62,27 @@ TEST(RdekfRecommended, ThesisPresetIsRawC1WithoutOffset) {
 TEST(RdekfRecommended, SingleFrequencyAndUnknownSatellite) {
   // L1 C/A code and phase only (a CubeSat receiver), marker unknown.
   const ObservationContent c = observationContent(header({"C1C", "L1C"}, "OGNS-SIM 2U"));
+  // Issue 19 item 3: C1 + L1 -> GRAPHIC with float ambiguities, the phase
+  // in the measurement (no carrier smoothing on top).
   const RdekfMeasurementSetup s = recommendedRdekfSetup(c);
-  EXPECT_EQ(s.observable, PseudorangeObservable::kC1);
+  EXPECT_EQ(s.observable, PseudorangeObservable::kGraphicC1);
   EXPECT_DOUBLE_EQ(s.antenna_up_m, 0.0);
-  EXPECT_DOUBLE_EQ(s.carrier_smoothing_s, 300.0);  // L1 phase present
-  // Code only: no smoothing.
+  EXPECT_DOUBLE_EQ(s.carrier_smoothing_s, 0.0);
+  EXPECT_DOUBLE_EQ(s.sigma_pseudorange_m, kGraphicSigmaM);
+  const RdekfConfig cfg = s.filterConfig(ForceModelConfig::twoBodyJ2());
+  EXPECT_TRUE(cfg.ambiguity.enabled);
+  EXPECT_DOUBLE_EQ(cfg.ambiguity.sigma_graphic_m, kGraphicSigmaM);
+  EXPECT_DOUBLE_EQ(cfg.ambiguity.sigma_code_m, kGraphicCodeSigmaM);
+  // Asked for C1 on the same file: the former single-frequency set-up
+  // (Hatch smoothing over 300 s, no ambiguities).
+  RdekfSetupOverrides c1;
+  c1.observable = PseudorangeObservable::kC1;
+  const RdekfMeasurementSetup sc = recommendedRdekfSetup(c, RdekfPreset::kRecommended, c1);
+  EXPECT_DOUBLE_EQ(sc.carrier_smoothing_s, 300.0);
+  EXPECT_FALSE(sc.filterConfig(ForceModelConfig::twoBodyJ2()).ambiguity.enabled);
+  // Code only: C1, no smoothing.
   const RdekfMeasurementSetup raw = recommendedRdekfSetup(observationContent(header({"C1C"}, "X")));
+  EXPECT_EQ(raw.observable, PseudorangeObservable::kC1);
   EXPECT_DOUBLE_EQ(raw.carrier_smoothing_s, 0.0);
   // P1 without P2: P1; nothing usable: an error naming the observable.
   EXPECT_EQ(recommendedRdekfSetup(observationContent(header({"C1W", "L1W"}, "X"))).observable, PseudorangeObservable::kP1);
@@ -105,7 +120,7 @@ TEST(RdekfRecommended, CommonContentOfSeveralTypeSets) {
   EXPECT_TRUE(c.c1 && c.l1);
   EXPECT_FALSE(c.p1 || c.p2 || c.l2);
   EXPECT_EQ(c.marker_name, "GRACE A");
-  EXPECT_EQ(recommendedRdekfSetup(c).observable, PseudorangeObservable::kC1);
+  EXPECT_EQ(recommendedRdekfSetup(c).observable, PseudorangeObservable::kGraphicC1);
 }
 
 }  // namespace
