@@ -271,6 +271,12 @@ void runRdekfCommand(const RdekfOptions& o) {
   }
   orbit::SpsFixOptions sps_options;
   sps_options.antenna_up_m = config.antenna_up_m;
+  // GRAPHIC: the initial and restart fixes use C1 too (so that `--observable
+  // graphic` on a dual-frequency file uses L1 only; c1 keeps the auto SPS
+  // of the thesis runs and their figures).
+  if (setup.observable == orbit::PseudorangeObservable::kGraphicC1) {
+    sps_options.sps.observable = SpsObservable::kC1;
+  }
   const orbit::InitialCondition ic = makeInitialCondition(o, sps_epochs, i0, obs, *eph, sps_options, truth.get(), eop.eop);
   // SPS fixes where the receiver tracks or a fix is scheduled, to restart
   // from after a divergence (about 0.1 s for a day of 10 s epochs).

@@ -70,7 +70,7 @@ double defaultPseudorangeSigma(PseudorangeObservable o);
 // GRAPHIC (tuned on GRACE-A 2007-03-21 with C1/L1 only, bench/RESULTS.md,
 // "Single-frequency GRAPHIC" section): sigma of G at zenith [m] and of the
 // C1 code used alongside [m] (its unmodelled ionosphere).
-inline constexpr double kGraphicSigmaM = 0.5;
+inline constexpr double kGraphicSigmaM = 0.3;
 inline constexpr double kGraphicCodeSigmaM = 5.0;
 // The float-ambiguity set-up for observable graphic (rdekf_config.h).
 AmbiguityConfig recommendedAmbiguityConfig();

@@ -1,0 +1,79 @@
+// Single-frequency GRAPHIC RDEKF on GRACE-A 2007-03-21 (issue 19 item 3):
+// only C1 and the L1 phase of `graa0800.07o.gz` (observable graphic:
+// (C1 + L1)/2 with float ambiguities per arc, C1 code alongside at 5 m;
+// core/orbit/rdekf_config.h AmbiguityConfig), broadcast ephemeris, the
+// initial condition from a C1-only SPS fix, JGM-3 20x20 + Sun/Moon (`ogns
+// rdekf --model best --observable graphic --meas-interval 10 --smooth`),
+// against `GRAA_07_080.sp3.gz` over every 1 s state of the day (initial
+// transient included, as the other RDEKF reference tests).
+//
+// Tolerances. The issue's targets are filter <= 1.5 m, smoother <= 1.0 m.
+// Measured (bench/RESULTS.md, "Single-frequency GRAPHIC"): filter 1.84 m,
+// smoother 1.01 m — the filter target is NOT met yet (see the RESULTS
+// section for what limits it: 11-minute average tracking arcs in this file,
+// ~1,060 arc starts a day, each a new ambiguity). The bounds below guard the
+// measured figures (+5 %) and the gain over the single-frequency C1 set-up
+// of the same file (thesis raw C1: 2.87 m filter / 2.57 m smoother, README).
+// RdekfGraphicRef: ~15 s (one day, 20x20 with the smoother).
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <memory>
+
+#include "core/gnss/sps.h"
+#include "core/orbit/rdekf_evaluation.h"
+#include "core/orbit/rdekf_run.h"
+#include "core/orbit/rdekf_sps.h"
+#include "server/cmd_rdekf_inputs.h"
+#include "tests/support/test_data.h"
+
+namespace ogns::server {
+namespace {
+
+TEST(RdekfGraphicRef, GraceASingleFrequencyDay) {
+  OGNS_REQUIRE_SHARED("grace-a-2007-080/graa0800.07o.gz");
+  OGNS_REQUIRE_SHARED("grace-a-2007-080/brdc0800.07n.gz");
+  OGNS_REQUIRE_SHARED("grace-a-2007-080/GRAA_07_080.sp3.gz");
+  const std::string dir = test::sharedData("grace-a-2007-080/");
+  const std::unique_ptr<EphemerisSource> eph = rdekf::loadEphemeris({{dir + "brdc0800.07n.gz"}, {}, {}});
+  const rdekf::Observations obs =
+      rdekf::loadObservations(dir + "graa0800.07o.gz", *eph, orbit::PseudorangeObservable::kGraphicC1);
+  const rdekf::Truth truth = rdekf::loadTruth(dir + "GRAA_07_080.sp3.gz");
+
+  rdekf::FilterFlags f;
+  f.model = "best";
+  f.observable = "graphic";
+  const orbit::RdekfMeasurementSetup setup = rdekf::measurementSetup(f, orbit::observationContent(obs.header));
+  ASSERT_EQ(setup.observable, orbit::PseudorangeObservable::kGraphicC1);
+  EXPECT_DOUBLE_EQ(setup.carrier_smoothing_s, 0.0);
+  const orbit::RdekfConfig config = rdekf::buildConfig(f, setup);
+  ASSERT_TRUE(config.ambiguity.enabled);
+
+  const Instant start = obs.epochs.front().t;
+  const orbit::ArcFrame frame(start, EarthOrientation{});
+  orbit::SpsFixOptions so;
+  so.antenna_up_m = config.antenna_up_m;
+  so.sps.observable = SpsObservable::kC1;  // L1 only, the initial condition too
+  const orbit::InitialCondition ic = orbit::spsInitialCondition(obs.sps_epochs, 0, obs.sps_availability, *eph, so,
+                                                                orbit::InitialConditionKind::kSpsCarrierPhase);
+  orbit::RdekfRunOptions o;
+  o.start = start;
+  o.stop = obs.epochs.back().t;
+  o.smooth = true;
+  const orbit::RdekfRunResult r =
+      orbit::runRdekf(config, frame, obs.epochs, orbit::MeasurementSchedule::thesisInterval(10.0, start), ic, o);
+  const orbit::ErrorSummary ef = orbit::summarizeErrors(r.states, truth.function());
+  const orbit::ErrorSummary es = orbit::summarizeErrors(r.smoothed, truth.function());
+  std::printf("GRACE-A GRAPHIC (C1/L1 only), best model, 10 s: filter %.3f m, smoother %.3f m (%lld epochs updated)\n",
+              ef.pos_rmse_m, es.pos_rmse_m, static_cast<long long>(r.counters.epochs_updated));
+  EXPECT_GT(ef.samples, 86000);
+  EXPECT_LE(ef.pos_rmse_m, 1.93) << "filter 3D position RMSE [m] (issue target 1.5 m, not reached)";
+  EXPECT_LE(es.pos_rmse_m, 1.06) << "smoother 3D position RMSE [m] (issue target 1.0 m)";
+  EXPECT_LT(es.pos_rmse_m, ef.pos_rmse_m);
+  EXPECT_EQ(r.counters.divergences, 0);
+  EXPECT_GE(r.counters.epochs_updated, 8600);
+}
+
+}  // namespace
+}  // namespace ogns::server
