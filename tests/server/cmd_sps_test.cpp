@@ -226,6 +226,51 @@ TEST(CmdSpsRef, Arl1AgainstGnsstkPrsolveAndTheStationCoordinates) {
   EXPECT_GT(s["satellite_epochs_without_ephemeris"].get<int>(), 1000);
 }
 
+// Single-frequency ground SPS no worse than RTKLIB's L1 solution on the same
+// files (issue 19 item 3). `ogns sps --observable c1` (ground defaults:
+// Klobuchar, Saastamoinen, 10 deg mask, elevation weights, 10-epoch Hatch
+// smoothing, RAIM/FDE), 3D RMS about the RINEX header's APPROX POSITION XYZ
+// over every fix. The RTKLIB figures are constants measured with
+// bench/sps_l1_ground_peer.sh (RTKLIB 2.4.3 rnx2rtkp, single point, L1 on
+// C1-only copies of the files, pos1-ionoopt=brdc, pos1-tropopt=saas,
+// pos1-elmask=10, its default elevation weights; bench/RESULTS.md,
+// "Single-frequency GRAPHIC"): ARL1 arlm200b.15o + arlm200a.15n 3.788 m,
+// arlm200a.15o 3.028 m, GSI 0759 07590920.05o 1.206 m. RTKLIB is not run here
+// (deploy/install-deps.sh does not install it). Tolerance: <= the RTKLIB
+// figure (the issue's "no worse than RTKLIB L1"); ogns measured 2.168,
+// 2.916 and 1.160 m.
+TEST(CmdSpsRef, SingleFrequencyGroundNoWorseThanRtklibL1) {
+  OGNS_REQUIRE_SHARED("ground/arlm200a.15o");
+  OGNS_REQUIRE_SHARED("ground/arlm200b.15o");
+  OGNS_REQUIRE_SHARED("ground/07590920.05o");
+  OGNS_REQUIRE_BINARY();
+  const std::string g = sharedData("ground/");
+  struct Case {
+    const char* obs;
+    const char* nav;
+    double station[3];
+    double rtklib_rms_m;
+  };
+  const Case cases[] = {
+      {"arlm200b.15o", "arlm200a.15n", {-740289.9180, -5457071.7340, 3207245.5420}, 3.788},
+      {"arlm200a.15o", "arlm200a.15n", {-740289.9180, -5457071.7340, 3207245.5420}, 3.028},
+      {"07590920.05o", "07590920.05n", {-3976219.5082, 3382372.5671, 3652512.9849}, 1.206},
+  };
+  for (const Case& c : cases) {
+    const std::string out = tmpPath(std::string("l1_") + c.obs + ".csv");
+    run(ogns() + " sps --obs " + g + c.obs + " --nav " + g + c.nav + " --observable c1 -q --out " + out);
+    const auto p = positions(out);
+    ASSERT_GE(p.size(), 118u) << c.obs;
+    double ss = 0.0;
+    for (const auto& x : p) {
+      ss += std::pow(x[0] - c.station[0], 2) + std::pow(x[1] - c.station[1], 2) + std::pow(x[2] - c.station[2], 2);
+    }
+    const double rms = std::sqrt(ss / static_cast<double>(p.size()));
+    std::printf("%s C1: ogns %.3f m RMS, RTKLIB L1 %.3f m\n", c.obs, rms, c.rtklib_rms_m);
+    EXPECT_LE(rms, c.rtklib_rms_m) << c.obs;
+  }
+}
+
 TEST(CmdSpsIntegration, ErrorsNameTheProblem) {
   OGNS_REQUIRE_SHARED("ground/07590920.05o");
   OGNS_REQUIRE_BINARY();

@@ -121,6 +121,42 @@ TEST(RdekfMeasurements, IonosphereFreeCombination) {
   EXPECT_NEAR(m.pseudoranges[0].phase_m, (g * l1 - l2) / (g - 1.0) + gps::kSpeedOfLight * 1e-6, 1e-6);
 }
 
+TEST(RdekfMeasurements, GraphicIsHalfCodePlusPhaseAndNeedsTheL1Phase) {
+  // GRAPHIC (Yunck 1993): G = (C1 + lambda1 L1) / 2, both with the satellite
+  // clock correction; C1 itself stays in pseudorange_m (used alongside).
+  const ObservationHeader h = header(false);
+  const StubEphemeris eph;
+  MeasurementBuildOptions o;
+  o.observable = PseudorangeObservable::kGraphicC1;
+  MeasurementBuilder b(h, eph, o);
+  MeasurementEpoch m;
+  ASSERT_TRUE(b.build(epoch(h), m));
+  ASSERT_EQ(m.pseudoranges.size(), 2u);
+  const PseudorangeObservation& g = m.pseudoranges[0];
+  const double bs = 1e-6 - 5e-9;
+  EXPECT_NEAR(g.pseudorange_m, 2.2e7 + gps::kSpeedOfLight * bs, 1e-6);
+  EXPECT_NEAR(g.graphic_m, 0.5 * (g.pseudorange_m + g.phase_m), 1e-6);
+  EXPECT_NEAR(g.graphic_m, 0.5 * (2.2e7 + 1.15e8 * gps::kWavelengthL1) + gps::kSpeedOfLight * bs, 1e-6);
+  EXPECT_TRUE(g.phase_slip);
+  EXPECT_EQ(parsePseudorangeObservable("graphic"), PseudorangeObservable::kGraphicC1);
+  EXPECT_STREQ(pseudorangeObservableName(PseudorangeObservable::kGraphicC1), "graphic");
+  // Other observables leave it empty.
+  MeasurementBuilder c1(h, eph);
+  ASSERT_TRUE(c1.build(epoch(h), m));
+  EXPECT_TRUE(std::isnan(m.pseudoranges[0].graphic_m));
+  // Without the L1 phase: an error naming it.
+  ObservationHeader no_phase = h;
+  no_phase.types[0].codes = {ObsCode('C', '1', 'C'), ObsCode('C', '1', 'W')};
+  no_phase.types[0].scale.assign(2, 1.0);
+  try {
+    MeasurementBuilder bad(no_phase, eph, o);
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ErrorCode::kUnprocessable);
+    EXPECT_NE(e.message().find("L1 carrier phase"), std::string::npos);
+  }
+}
+
 TEST(RdekfMeasurements, MissingCodesAreAnErrorNamingThem) {
   const ObservationHeader h = header(false);
   const StubEphemeris eph;

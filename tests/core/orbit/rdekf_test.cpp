@@ -424,6 +424,89 @@ TEST(RdekfSmoother, ImprovesOnTheForwardFilter) {
   EXPECT_NEAR(r.smoothed.back().sigma_r_m.norm(), r.states.back().sigma_r_m.norm(), 1e-9);
 }
 
+// GRAPHIC with float ambiguities (AmbiguityConfig): C1 carries a
+// per-satellite ionospheric bias (2.3 .. 9.2 m, constant) that no code-only
+// filter can remove; G = (C1 + L1)/2 is free of it but offset by an unknown
+// constant per arc (here 37 + 100 k m), and G03's arc restarts at 1800 s with
+// a loss-of-lock flag and a new offset. The ambiguity filter must beat the
+// C1 filter, and reach the GRAPHIC noise level, and the smoother must run on
+// the augmented state (new arcs included).
+TEST(RdekfGraphic, FloatAmbiguitiesRemoveTheIonosphereOfOneFrequency) {
+  Scenario sc = tbj2Scenario();
+  sc.noise_m = 0.0;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> code_noise(0.0, 1.0), phase_noise(0.0, 0.1);
+  std::vector<MeasurementEpoch> c1_epochs, g_epochs;
+  for (double t = 10.0; t <= 3600.0 + 1e-9; t += 10.0) {
+    MeasurementEpoch e = sc.epoch(t, rng);
+    MeasurementEpoch c = e;
+    for (std::size_t i = 0; i < e.pseudoranges.size(); ++i) {
+      const int k = e.pseudoranges[i].sat.prn;
+      const double exact = e.pseudoranges[i].pseudorange_m;
+      const double iono = 2.0 + 0.3 * k;
+      double offset = 37.0 + 100.0 * k;
+      if (k == 3 && t >= 1800.0) offset += 50.0;
+      c.pseudoranges[i].pseudorange_m = exact + iono + code_noise(rng);
+      e.pseudoranges[i].pseudorange_m = c.pseudoranges[i].pseudorange_m;
+      e.pseudoranges[i].graphic_m = exact + offset + phase_noise(rng);
+      e.pseudoranges[i].phase_slip = k == 3 && std::abs(t - 1800.0) < 1e-9;
+    }
+    c1_epochs.push_back(c);
+    g_epochs.push_back(e);
+  }
+  StateItrf s0 = sc.truthItrf(0);
+  s0.r_m += Eigen::Vector3d(10.0, -10.0, 5.0);
+  s0.v_mps += Eigen::Vector3d(-0.1, 0.0, 0.1);
+  const InitialCondition ic =
+      initialFromState(sc.frame.epoch(), s0, gps::kSpeedOfLight * sc.clockS(0.0) + 5.0, 20.0, 0.2, 30.0, 0.0, 1.0);
+  RdekfRunOptions o;
+  o.start = sc.frame.epoch();
+  o.stop = sc.frame.instant(3600.0);
+  o.smooth = true;
+  RdekfConfig c1 = RdekfConfig::forModel(ForceModelConfig::twoBodyJ2(), 1.0);
+  c1.noise.accel_psd_m2ps3 = 1e-12;
+  RdekfConfig g = c1;
+  g.ambiguity.enabled = true;
+  g.ambiguity.sigma_graphic_m = 0.1;
+  g.ambiguity.sigma_code_m = 5.0;
+  g.ambiguity.elevation_weighting = false;
+  const RdekfRunResult rc = runRdekf(c1, sc.frame, c1_epochs, MeasurementSchedule::everyEpoch(), ic, o);
+  const RdekfRunResult rg = runRdekf(g, sc.frame, g_epochs, MeasurementSchedule::everyEpoch(), ic, o);
+  const Instant from = sc.frame.instant(1200.0), to = sc.frame.instant(3600.0);
+  const ErrorSummary ec = summarizeErrors(rc.states, truthOf(sc), from, to);
+  const ErrorSummary eg = summarizeErrors(rg.states, truthOf(sc), from, to);
+  const ErrorSummary es = summarizeErrors(rg.smoothed, truthOf(sc), from, to);
+  EXPECT_EQ(rg.counters.epochs_updated, 360);
+  EXPECT_GT(ec.pos_rmse_m, 1.0) << "the ionosphere should bias the C1 filter";
+  EXPECT_LT(eg.pos_rmse_m, 0.5 * ec.pos_rmse_m) << eg.pos_rmse_m << " vs C1 " << ec.pos_rmse_m;
+  EXPECT_LT(eg.pos_rmse_m, 0.5);
+  EXPECT_LE(es.pos_rmse_m, eg.pos_rmse_m + 1e-9);
+
+  // The ambiguity of G03 after the restart is its new offset minus nothing
+  // else (the clock takes the common part): check the arc restart directly.
+  Rdekf f(g, sc.frame);
+  f.initialize(0.0, ic.x, ic.p);
+  bool restarted = false;
+  for (const MeasurementEpoch& e : g_epochs) {
+    f.predictTo(sc.frame.tau(e.t));
+    f.update(e);
+    if (std::abs(sc.frame.tau(e.t) - 1800.0) < 1e-6) {
+      for (int slot : f.lastAmbiguityResets()) restarted = restarted || f.ambiguitySatellite(slot).prn == 3;
+    }
+  }
+  EXPECT_TRUE(restarted);
+  // Differences of the estimated ambiguities = differences of the true
+  // offsets (100 m per PRN, +50 m for G03's second arc) to a few cm.
+  std::vector<std::pair<int, double>> a;
+  for (int s = 0; s < f.ambiguitySlots(); ++s) {
+    const SatelliteId id = f.ambiguitySatellite(s);
+    if (id.prn == 0) continue;
+    a.push_back({id.prn, f.ambiguity(s) - 100.0 * id.prn - (id.prn == 3 ? 50.0 : 0.0)});
+  }
+  ASSERT_GE(a.size(), 4u);
+  for (std::size_t i = 1; i < a.size(); ++i) EXPECT_NEAR(a[i].second, a[0].second, 0.3) << "G" << a[i].first;
+}
+
 TEST(RdekfRun, RejectsBadArguments) {
   const Scenario& sc = tbj2Scenario();
   const RdekfConfig c = RdekfConfig::forModel(ForceModelConfig::twoBodyJ2());
