@@ -113,6 +113,7 @@ TEST(CmdRdekfIntegration, HelpTeachesWithAnExample) {
   EXPECT_NE(r.out.find("Example"), std::string::npos);
   EXPECT_NE(r.out.find("--meas-interval"), std::string::npos);
   EXPECT_NE(r.out.find("--smooth"), std::string::npos);
+  EXPECT_NE(r.out.find("graphic"), std::string::npos);  // the single-frequency observable (issue 19 item 3)
   const CmdRun s = runOgns("rdekf-sweep --help");
   EXPECT_EQ(s.status, 0);
   EXPECT_NE(s.out.find("Tables 13-14"), std::string::npos);
