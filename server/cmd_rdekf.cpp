@@ -271,6 +271,12 @@ void runRdekfCommand(const RdekfOptions& o) {
   }
   orbit::SpsFixOptions sps_options;
   sps_options.antenna_up_m = config.antenna_up_m;
+  // GRAPHIC: the initial and restart fixes use C1 too (so that `--observable
+  // graphic` on a dual-frequency file uses L1 only; c1 keeps the auto SPS
+  // of the thesis runs and their figures).
+  if (setup.observable == orbit::PseudorangeObservable::kGraphicC1) {
+    sps_options.sps.observable = SpsObservable::kC1;
+  }
   const orbit::InitialCondition ic = makeInitialCondition(o, sps_epochs, i0, obs, *eph, sps_options, truth.get(), eop.eop);
   // SPS fixes where the receiver tracks or a fix is scheduled, to restart
   // from after a divergence (about 0.1 s for a day of 10 s epochs).
@@ -438,9 +444,11 @@ void setupRdekf(CLI::App& app) {
       "Reduced-dynamic EKF orbit determination from GPS pseudoranges (thesis Sec. 3.4, Algorithms 3.3-3.4):\n"
       "Cowell/RK4 prediction at 1 s, pseudorange updates at the scheduled epochs, Joseph covariance update,\n"
       "innovation gating, post-fit exclusion, clock-jump and divergence handling; optional RTS smoother.\n"
-      "Defaults: the recommended measurement set-up for the file (P1/P2 ionosphere-free when present, else C1;\n"
-      "antenna offset from the header or the satellite, GRACE A/B 0.45 m; carrier smoothing 300 s); --thesis\n"
-      "gives the thesis's raw C1 without antenna offset or smoothing.\n"
+      "Defaults: the recommended measurement set-up for the file (P1/P2 ionosphere-free when present, else\n"
+      "GRAPHIC (C1 + L1 phase)/2 with a float ambiguity per tracking arc when C1 and L1 exist (single-frequency\n"
+      "receivers; --observable graphic), else C1; antenna offset from the header or the satellite, GRACE A/B\n"
+      "0.45 m; carrier smoothing 300 s for the code observables); --thesis gives the thesis's raw C1 without\n"
+      "antenna offset or smoothing.\n"
       "Example (GRACE-A, whole day, 10 s measurements, thesis TBJ2 model, error against the truth orbit):\n"
       "  ogns rdekf --obs ../shared/data/grace-a-2007-080/graa0800.07o.gz \\\n"
       "             --nav ../shared/data/grace-a-2007-080/brdc0800.07n.gz --model tbj2 --meas-interval 10 \\\n"
