@@ -5,12 +5,14 @@
 // while its answer only changes when an element set, a target or a run does.
 //
 // Validity: every entry carries the database's change token
-// (storage::Database::changeToken: PRAGMA data_version, which moves when
-// another connection — a job worker, `ogns ingest` — commits, and the
-// connection's own total changes). Any write anywhere makes every entry
-// stale; a stale entry is recomputed on its next request. The token is read
-// before the handler runs, so a write during the computation leaves the
-// entry stale rather than wrong.
+// (api::DatabaseHandle::changeToken: PRAGMA data_version of one observer
+// connection that never writes, so it moves when any other connection — the
+// service's writer, an upload's own connection, a job worker, `ogns ingest`
+// — commits; without a read pool, the single connection's data_version plus
+// its own total changes). Any write anywhere makes every entry stale; a stale
+// entry is recomputed on its next request. The token is read before the
+// handler starts its read transaction, so a write during the computation
+// leaves the entry stale rather than wrong.
 // Bounded: least recently used entries are dropped beyond `max_entries` or
 // `max_bytes` of bodies; bodies above max_bytes / 8 are not kept.
 

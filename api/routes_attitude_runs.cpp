@@ -77,7 +77,7 @@ void addAttitudeRunRoutes(Router& r, ServiceContext& ctx) {
   list.query = {{"after", "page cursor", "integer"}, {"limit", "1..1000", "integer"}, {"satellite", "satellite id, name or NORAD id"}};
   r.add(list, [&ctx](const Request& req, const PathParams&) {
     const PageParams pp = pageParams(req);
-    auto p = ctx.db->with([&](storage::Database& db) {
+    auto p = ctx.db->read([&](storage::Database& db) {
       std::optional<std::int64_t> sat;
       if (const std::string* s = req.param("satellite")) sat = resolveSatelliteText(db, *s, "satellite").id;
       return storage::AttitudeRunStore(db).list({pp.after_id, pp.limit}, sat);
@@ -90,7 +90,7 @@ void addAttitudeRunRoutes(Router& r, ServiceContext& ctx) {
   RouteInfo show{"GET", "/v1/attitude-runs/{id}", "Show an attitude run: configuration, inputs, orbit used, accuracy"};
   show.tag = "attitude-runs";
   r.add(show, [&ctx](const Request&, const PathParams& pp) {
-    return ctx.db->with([&](storage::Database& db) {
+    return ctx.db->read([&](storage::Database& db) {
       const storage::AttitudeRunRecord run = requireRun(db, pp.at("id"));
       Json j = toJson(run);
       j["state_count"] = storage::AttitudeRunStore(db).stateCount(run.id);
@@ -109,7 +109,7 @@ void addAttitudeRunRoutes(Router& r, ServiceContext& ctx) {
       throw Error(ErrorCode::kInvalidArgument, "unknown format", {.field = "format", .expected = "json | csv | aem", .got = format});
     const std::optional<Instant> t0 = queryTime(req, "start"), t1 = queryTime(req, "end");
     if (t0 && t1 && *t1 < *t0) throw Error(ErrorCode::kInvalidArgument, "end before start", {.field = "end", .got = t1->toIso8601(0)});
-    return ctx.db->with([&](storage::Database& db) {
+    return ctx.db->read([&](storage::Database& db) {
       const storage::AttitudeRunRecord run = requireRun(db, pp.at("id"));
       const auto st = storage::AttitudeRunStore(db).states(run.id, t0, t1);
       if (format == "json") {

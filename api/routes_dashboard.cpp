@@ -72,7 +72,7 @@ void addDashboardRoutes(Router& r, ServiceContext& ctx) {
       throw Error(ErrorCode::kInvalidArgument, "too many points: use a larger step_s",
                   {.field = "step_s", .expected = "at most " + std::to_string(kMaxTrackPoints) + " points"});
     }
-    return ctx.db->with([&](storage::Database& db) {
+    return ctx.db->read([&](storage::Database& db) {
       auto sat = storage::SatelliteStore(db).get(id);
       if (!sat) throw Error(ErrorCode::kNotFound, "no satellite with this id", {.field = "id", .got = pp.at("id")});
       if (!sat->norad_id) {
@@ -120,7 +120,7 @@ void addDashboardRoutes(Router& r, ServiceContext& ctx) {
   r.add(errors, [&ctx](const Request& req, const PathParams& pp) {
     const std::int64_t id = pathId(pp.at("id"), "id");
     const std::int64_t max_points = queryInteger(req, "max_points", 1, 20000).value_or(2000);
-    return ctx.db->with([&](storage::Database& db) {
+    return ctx.db->read([&](storage::Database& db) {
       storage::OdRunStore runs(db);
       const auto run = runs.get(id);
       if (!run) throw Error(ErrorCode::kNotFound, "no OD run with this id", {.field = "id", .got = pp.at("id")});

@@ -147,7 +147,7 @@ void addFileRoutes(Router& r, ServiceContext& ctx) {
       else if (*s == "failed") status = storage::FileStatus::kFailed;
       else throw Error(ErrorCode::kInvalidArgument, "unknown status", {.field = "status", .expected = "ingested | failed", .got = *s});
     }
-    auto p = ctx.db->with([&](storage::Database& db) { return storage::FileStore(db).list({pp.after_id, pp.limit}, status); });
+    auto p = ctx.db->read([&](storage::Database& db) { return storage::FileStore(db).list({pp.after_id, pp.limit}, status); });
     Json items = Json::array();
     for (const auto& f : p.items) items.push_back(toJson(f));
     return pageResponse(std::move(items), p.next_after_id);
@@ -157,7 +157,7 @@ void addFileRoutes(Router& r, ServiceContext& ctx) {
   show.tag = "files";
   r.add(show, [&ctx](const Request&, const PathParams& pp) {
     const std::int64_t id = pathId(pp.at("id"), "id");
-    auto f = ctx.db->with([&](storage::Database& db) { return storage::FileStore(db).get(id); });
+    auto f = ctx.db->read([&](storage::Database& db) { return storage::FileStore(db).get(id); });
     if (!f) throw Error(ErrorCode::kNotFound, "no file with this id", {.field = "id", .got = pp.at("id")});
     return jsonResponse(toJson(*f));
   });

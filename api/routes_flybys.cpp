@@ -24,7 +24,7 @@ void addFlybyRoutes(Router& r, ServiceContext& ctx) {
                 {"run", "the OD run to use (source od or thesis; default: the latest covering the window)", "integer"},
                 {"mask_deg", "elevation mask for every target (default: each target's own)", "number"}};
   r.add(list, [&ctx](const Request& req, const PathParams&) {
-    return ctx.db->with([&](storage::Database& db) {
+    return ctx.db->read([&](storage::Database& db) {
       const FlybyRequest fr = flybyRequestFromQuery(db, req.query);
       const FlybyPrediction p = predictFlybys(db, fr);
       Json items = Json::array();

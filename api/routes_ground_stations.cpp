@@ -80,7 +80,7 @@ void addGroundStationRoutes(Router& r, ServiceContext& ctx) {
   list.query = {{"after", "page cursor", "integer"}, {"limit", "1..1000", "integer"}};
   r.add(list, [&ctx](const Request& req, const PathParams&) {
     const PageParams pp = pageParams(req);
-    auto p = ctx.db->with([&](storage::Database& db) { return storage::GroundStationStore(db).list({pp.after_id, pp.limit}); });
+    auto p = ctx.db->read([&](storage::Database& db) { return storage::GroundStationStore(db).list({pp.after_id, pp.limit}); });
     Json items = Json::array();
     for (const auto& s : p.items) items.push_back(toJson(s));
     return pageResponse(std::move(items), p.next_after_id);
@@ -90,7 +90,7 @@ void addGroundStationRoutes(Router& r, ServiceContext& ctx) {
   show.tag = "ground-stations";
   r.add(show, [&ctx](const Request&, const PathParams& pp) {
     const std::int64_t id = pathId(pp.at("id"), "id");
-    return jsonResponse(toJson(ctx.db->with([&](storage::Database& db) { return mustGet(db, id, pp.at("id")); })));
+    return jsonResponse(toJson(ctx.db->read([&](storage::Database& db) { return mustGet(db, id, pp.at("id")); })));
   });
 
   RouteInfo update{"PATCH", "/v1/ground-stations/{id}", "Update a ground station (operator)"};
@@ -135,7 +135,7 @@ void addGroundStationRoutes(Router& r, ServiceContext& ctx) {
                     {"source", "sgp4 (default) | od"}, {"run", "OD run id", "integer"}};
   r.add(contacts, [&ctx](const Request& req, const PathParams& pp) {
     const std::int64_t id = pathId(pp.at("id"), "id");
-    return ctx.db->with([&](storage::Database& db) {
+    return ctx.db->read([&](storage::Database& db) {
       const storage::GroundStationRecord s = mustGet(db, id, pp.at("id"));
       std::map<std::string, std::string> q = req.query;
       return jsonResponse(stationContactsJson(db, s, q));

@@ -25,7 +25,7 @@ void addJobRoutes(Router& r, ServiceContext& ctx) {
                     {.field = "status", .expected = "queued|running|succeeded|failed|cancelled|interrupted", .got = *s});
       }
     }
-    auto p = ctx.db->with([&](storage::Database& db) { return storage::JobStore(db).list({pp.after_id, pp.limit}, status); });
+    auto p = ctx.db->read([&](storage::Database& db) { return storage::JobStore(db).list({pp.after_id, pp.limit}, status); });
     Json items = Json::array();
     for (const auto& j : p.items) items.push_back(toJson(j));
     return pageResponse(std::move(items), p.next_after_id);
@@ -35,7 +35,7 @@ void addJobRoutes(Router& r, ServiceContext& ctx) {
   show.tag = "jobs";
   r.add(show, [&ctx](const Request&, const PathParams& pp) {
     const std::int64_t id = pathId(pp.at("id"), "id");
-    auto j = ctx.db->with([&](storage::Database& db) { return storage::JobStore(db).get(id); });
+    auto j = ctx.db->read([&](storage::Database& db) { return storage::JobStore(db).get(id); });
     if (!j) throw Error(ErrorCode::kNotFound, "no job with this id", {.field = "id", .got = pp.at("id")});
     return jsonResponse(toJson(*j));
   });

@@ -202,7 +202,7 @@ void addOdRunRoutes(Router& r, ServiceContext& ctx) {
                 {"satellite", "satellite id, name or NORAD id"}};
   r.add(list, [&ctx](const Request& req, const PathParams&) {
     const PageParams pp = pageParams(req);
-    auto p = ctx.db->with([&](storage::Database& db) {
+    auto p = ctx.db->read([&](storage::Database& db) {
       std::optional<std::int64_t> sat;
       if (const std::string* s = req.param("satellite")) sat = resolveSatelliteText(db, *s, "satellite").id;
       return storage::OdRunStore(db).list({pp.after_id, pp.limit}, sat);
@@ -215,7 +215,7 @@ void addOdRunRoutes(Router& r, ServiceContext& ctx) {
   RouteInfo show{"GET", "/v1/od-runs/{id}", "Show an OD run: configuration, inputs (provenance), metrics, status"};
   show.tag = "od-runs";
   r.add(show, [&ctx](const Request&, const PathParams& pp) {
-    return ctx.db->with([&](storage::Database& db) {
+    return ctx.db->read([&](storage::Database& db) {
       const storage::OdRunRecord run = requireRun(db, pp.at("id"));
       Json j = toJson(run);
       j["inputs"] = inputsJson(storage::runInputs(db, run.id));
@@ -235,7 +235,7 @@ void addOdRunRoutes(Router& r, ServiceContext& ctx) {
     if (format != "json" && format != "csv" && format != "oem") {
       throw Error(ErrorCode::kInvalidArgument, "unknown format", {.field = "format", .expected = "json | csv | oem", .got = format});
     }
-    return ctx.db->with([&](storage::Database& db) {
+    return ctx.db->read([&](storage::Database& db) {
       const storage::OdRunRecord run = requireRun(db, pp.at("id"));
       const Instant t0 = queryTime(req, "start").value_or(Instant::fromGpsSeconds(run.window_start_gps.value_or(0.0)));
       const Instant t1 = queryTime(req, "end").value_or(Instant::fromGpsSeconds(run.window_end_gps.value_or(4e9)));
@@ -271,7 +271,7 @@ void addOdRunRoutes(Router& r, ServiceContext& ctx) {
     const std::int64_t id = pathId(pp.at("id"), "id");
     const std::optional<Instant> at = queryTime(req, "at");
     if (!at) throw Error(ErrorCode::kInvalidArgument, "missing ?at=ISO time", {.field = "at"});
-    return ctx.db->with([&](storage::Database& db) {
+    return ctx.db->read([&](storage::Database& db) {
       auto sat = storage::SatelliteStore(db).get(id);
       if (!sat) throw Error(ErrorCode::kNotFound, "no satellite with this id", {.field = "id", .got = pp.at("id")});
       storage::OdRunStore runs(db);
@@ -351,7 +351,7 @@ void addOdRunRoutes(Router& r, ServiceContext& ctx) {
   r.add(tles, [&ctx](const Request& req, const PathParams& pp) {
     const std::int64_t id = pathId(pp.at("id"), "id");
     const PageParams page = pageParams(req);
-    return ctx.db->with([&](storage::Database& db) {
+    return ctx.db->read([&](storage::Database& db) {
       auto sat = storage::SatelliteStore(db).get(id);
       if (!sat) throw Error(ErrorCode::kNotFound, "no satellite with this id", {.field = "id", .got = pp.at("id")});
       if (!sat->norad_id) {

@@ -107,7 +107,7 @@ void addReprocessingRoutes(Router& r, ServiceContext& ctx) {
   show.query = {{"limit", "how many of the last reprocessing jobs (1..100, default 5)", "integer"}};
   r.add(show, [&ctx](const Request& req, const PathParams&) {
     const int limit = static_cast<int>(queryInteger(req, "limit", 1, 100).value_or(5));
-    auto jobs = ctx.db->with([&](storage::Database& db) { return storage::JobStore(db).latest("reprocess", limit); });
+    auto jobs = ctx.db->read([&](storage::Database& db) { return storage::JobStore(db).latest("reprocess", limit); });
     Json last = Json::array();
     for (const auto& j : jobs) last.push_back(toJson(j));
     return jsonResponse(Json{{"defaults", reprocessDefaults()},

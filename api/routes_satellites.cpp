@@ -60,7 +60,7 @@ void addSatelliteRoutes(Router& r, ServiceContext& ctx) {
   list.query = {{"after", "page cursor", "integer"}, {"limit", "1..1000", "integer"}};
   r.add(list, [&ctx](const Request& req, const PathParams&) {
     const PageParams pp = pageParams(req);
-    auto p = ctx.db->with([&](storage::Database& db) { return storage::SatelliteStore(db).list({pp.after_id, pp.limit}); });
+    auto p = ctx.db->read([&](storage::Database& db) { return storage::SatelliteStore(db).list({pp.after_id, pp.limit}); });
     Json items = Json::array();
     for (const auto& s : p.items) items.push_back(toJson(s));
     return pageResponse(std::move(items), p.next_after_id);
@@ -70,7 +70,7 @@ void addSatelliteRoutes(Router& r, ServiceContext& ctx) {
   show.tag = "satellites";
   r.add(show, [&ctx](const Request&, const PathParams& pp) {
     const std::int64_t id = pathId(pp.at("id"), "id");
-    auto s = ctx.db->with([&](storage::Database& db) { return storage::SatelliteStore(db).get(id); });
+    auto s = ctx.db->read([&](storage::Database& db) { return storage::SatelliteStore(db).get(id); });
     if (!s) throw Error(ErrorCode::kNotFound, "no satellite with this id", {.field = "id", .got = pp.at("id")});
     return jsonResponse(toJson(*s));
   });

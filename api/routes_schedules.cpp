@@ -98,7 +98,7 @@ void addScheduleRoutes(Router& r, ServiceContext& ctx) {
                 {"satellite", "satellite id, name or NORAD id"}};
   r.add(list, [&ctx](const Request& req, const PathParams&) {
     const PageParams pp = pageParams(req);
-    auto p = ctx.db->with([&](storage::Database& db) {
+    auto p = ctx.db->read([&](storage::Database& db) {
       std::optional<std::int64_t> sat;
       if (const std::string* s = req.param("satellite")) sat = resolveSatelliteText(db, *s, "satellite").id;
       return storage::ScheduleStore(db).list({pp.after_id, pp.limit}, sat);
@@ -113,7 +113,7 @@ void addScheduleRoutes(Router& r, ServiceContext& ctx) {
   show.tag = "schedules";
   r.add(show, [&ctx](const Request&, const PathParams& pp) {
     const std::int64_t id = pathId(pp.at("id"), "id");
-    return ctx.db->with([&](storage::Database& db) { return jsonResponse(scheduleDetail(db, id)); });
+    return ctx.db->read([&](storage::Database& db) { return jsonResponse(scheduleDetail(db, id)); });
   });
 
   RouteInfo diff{"GET", "/v1/schedules/{id}/diff", "Windows added, removed and moved against the last approved schedule"};
@@ -121,7 +121,7 @@ void addScheduleRoutes(Router& r, ServiceContext& ctx) {
   diff.tag = "schedules";
   r.add(diff, [&ctx](const Request&, const PathParams& pp) {
     const std::int64_t id = pathId(pp.at("id"), "id");
-    return ctx.db->with([&](storage::Database& db) { return jsonResponse(scheduleDiff(db, id)); });
+    return ctx.db->read([&](storage::Database& db) { return jsonResponse(scheduleDiff(db, id)); });
   });
 
   struct Step {
@@ -165,7 +165,7 @@ void addScheduleRoutes(Router& r, ServiceContext& ctx) {
     if (format != "json" && format != "csv") {
       throw Error(ErrorCode::kInvalidArgument, "unknown format", {.field = "format", .expected = "json | csv", .got = format});
     }
-    return ctx.db->with([&](storage::Database& db) {
+    return ctx.db->read([&](storage::Database& db) {
       storage::ScheduleStore store(db);
       const auto s = store.get(id);
       if (!s) throw Error(ErrorCode::kNotFound, "no schedule with this id", {.field = "id", .got = pp.at("id")});
@@ -227,7 +227,7 @@ void addScheduleRoutes(Router& r, ServiceContext& ctx) {
   aem.tag = "schedules";
   r.add(aem, [&ctx](const Request&, const PathParams& pp) {
     const std::int64_t id = pathId(pp.at("id"), "id");
-    return ctx.db->with([&](storage::Database& db) {
+    return ctx.db->read([&](storage::Database& db) {
       if (!storage::ScheduleStore(db).get(id)) {
         throw Error(ErrorCode::kNotFound, "no schedule with this id", {.field = "id", .got = pp.at("id")});
       }

@@ -75,7 +75,7 @@ void addSourceRoutes(Router& r, ServiceContext& ctx) {
   r.add(list, [&ctx](const Request& req, const PathParams&) {
     const double now = unixNow(req);
     Json items = Json::array();
-    ctx.db->with([&](storage::Database& db) {
+    ctx.db->read([&](storage::Database& db) {
       for (const auto& s : ctx.sources) items.push_back(sourceStatusJson(db, s, now));
     });
     return jsonResponse(Json{{"sources", std::move(items)}});
@@ -86,7 +86,7 @@ void addSourceRoutes(Router& r, ServiceContext& ctx) {
   show.response_schema = kSourceSchema;
   r.add(show, [&ctx](const Request& req, const PathParams& pp) {
     const SourceConfig& s = findSource(ctx, pp.at("id"));
-    Json j = ctx.db->with([&](storage::Database& db) {
+    Json j = ctx.db->read([&](storage::Database& db) {
       Json out = sourceStatusJson(db, s, unixNow(req));
       Json recent = Json::array();
       for (const auto& f : storage::SourceFetchStore(db).recent(s.name, 20)) {

@@ -17,7 +17,7 @@ void addSystemRoutes(Router& r, ServiceContext& ctx) {
   health.response_schema = {{"type", "object"},
                             {"required", Json::array({"status", "version", "database", "uptime_s"})}};
   r.add(health, [&ctx](const Request& req, const PathParams&) {
-    const int schema = ctx.db->with([](storage::Database& db) { return db.schemaVersion(); });
+    const int schema = ctx.db->read([](storage::Database& db) { return db.schemaVersion(); });
     return healthResponse(HealthInfo{ctx.db->path(), schema, ctx.started_at, req.received_at});
   });
 
@@ -34,7 +34,7 @@ void addSystemRoutes(Router& r, ServiceContext& ctx) {
   metrics.response_content_type = "text/plain; version=0.0.4";
   r.add(metrics, [&ctx](const Request&, const PathParams&) {
     std::string extra = "# HELP ogns_jobs Jobs by status.\n# TYPE ogns_jobs gauge\n";
-    ctx.db->with([&](storage::Database& db) {
+    ctx.db->read([&](storage::Database& db) {
       storage::Statement q = db.prepare("SELECT status, count(*) FROM jobs GROUP BY status ORDER BY status");
       while (q.step()) extra += "ogns_jobs{status=\"" + q.text(0) + "\"} " + std::to_string(q.int64(1)) + "\n";
       extra += sourceMetricsText(db, ctx.sources);  // per scheduled source (api/source_config.h)
@@ -63,7 +63,7 @@ void addSystemRoutes(Router& r, ServiceContext& ctx) {
   r.add(audit, [&ctx](const Request& req, const PathParams&) {
     const storage::PageRequest page{queryInteger(req, "after", 0, INT64_MAX).value_or(0),
                                     static_cast<int>(queryInteger(req, "limit", 1, 1000).value_or(100))};
-    auto p = ctx.db->with([&](storage::Database& db) { return storage::AuditLog(db).list(page); });
+    auto p = ctx.db->read([&](storage::Database& db) { return storage::AuditLog(db).list(page); });
     Json items = Json::array();
     for (const auto& a : p.items) items.push_back(toJson(a));
     return pageResponse(std::move(items), p.next_after_id);

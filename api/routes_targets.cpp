@@ -71,7 +71,7 @@ void addTargetRoutes(Router& r, ServiceContext& ctx) {
   list.query = {{"after", "page cursor", "integer"}, {"limit", "1..1000", "integer"}};
   r.add(list, [&ctx](const Request& req, const PathParams&) {
     const PageParams pp = pageParams(req);
-    auto p = ctx.db->with([&](storage::Database& db) { return storage::TargetStore(db).list({pp.after_id, pp.limit}); });
+    auto p = ctx.db->read([&](storage::Database& db) { return storage::TargetStore(db).list({pp.after_id, pp.limit}); });
     Json items = Json::array();
     for (const auto& t : p.items) items.push_back(toJson(t));
     return pageResponse(std::move(items), p.next_after_id);
@@ -81,7 +81,7 @@ void addTargetRoutes(Router& r, ServiceContext& ctx) {
   show.tag = "targets";
   r.add(show, [&ctx](const Request&, const PathParams& pp) {
     const std::int64_t id = pathId(pp.at("id"), "id");
-    return jsonResponse(toJson(ctx.db->with([&](storage::Database& db) { return mustGet(db, id, pp.at("id")); })));
+    return jsonResponse(toJson(ctx.db->read([&](storage::Database& db) { return mustGet(db, id, pp.at("id")); })));
   });
 
   RouteInfo update{"PATCH", "/v1/targets/{id}", "Update a target (operator)"};

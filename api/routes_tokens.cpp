@@ -38,7 +38,7 @@ void addTokenRoutes(Router& r, ServiceContext& ctx) {
   list.min_role = storage::Role::kAdmin;
   list.tag = "tokens";
   r.add(list, [&ctx](const Request&, const PathParams&) {
-    auto tokens = ctx.db->with([&](storage::Database& db) { return storage::TokenStore(db).list(); });
+    auto tokens = ctx.db->read([&](storage::Database& db) { return storage::TokenStore(db).list(); });
     Json items = Json::array();
     for (const auto& t : tokens) items.push_back(toJson(t));
     return pageResponse(std::move(items), std::nullopt);

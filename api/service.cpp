@@ -1,5 +1,7 @@
 #include "api/service.h"
 
+#include <algorithm>
+
 #include "api/error_mapping.h"
 #include "storage/audit_log.h"
 #include "storage/token_store.h"
@@ -10,6 +12,7 @@ Service::Service(ServiceConfig config, storage::Database db, std::chrono::system
     : ctx_(std::make_unique<ServiceContext>()) {
   ctx_->config = std::move(config);
   ctx_->db = std::make_unique<DatabaseHandle>(std::move(db));
+  ctx_->db->openReadPool(static_cast<std::size_t>(std::max(0, ctx_->config.read_connections)));
   ctx_->started_at = started_at;
   addSystemRoutes(router_, *ctx_);
   addSatelliteRoutes(router_, *ctx_);
@@ -52,7 +55,7 @@ Response Service::handle(Request req) const {
                                    "this route needs a bearer token: send 'Authorization: Bearer <token>' "
                                    "(create one with 'ogns token create --role viewer')"));
       }
-      auto token = ctx_->db->with([&](storage::Database& db) { return storage::TokenStore(db).verify(secret); });
+      auto token = ctx_->db->read([&](storage::Database& db) { return storage::TokenStore(db).verify(secret); });
       if (!token) return errorResponse(Error(ErrorCode::kUnauthorized, "unknown or revoked token"));
       req.principal = Principal{token->id, token->name, token->role};
       if (static_cast<int>(token->role) < static_cast<int>(*m.info->min_role)) {
@@ -70,7 +73,7 @@ Response Service::handle(Request req) const {
     if (m.info->cacheable && req.method == "GET") {
       cache_key = req.path;
       for (const auto& [k, v] : req.query) cache_key += '\n' + k + '=' + v;
-      token = ctx_->db->with([](storage::Database& db) { return db.changeToken(); });
+      token = ctx_->db->changeToken();
       if (auto hit = ctx_->cache.find(cache_key, token)) return std::move(*hit);
     }
     Response resp;

@@ -6,9 +6,9 @@
 
 #include <chrono>
 #include <memory>
-#include <mutex>
 #include <string>
 
+#include "api/database_handle.h"
 #include "api/metrics.h"
 #include "api/response_cache.h"
 #include "api/router.h"
@@ -19,24 +19,12 @@ namespace ogns::api {
 
 struct ServiceConfig {
   std::string database_path = "var/ogns.db";
-};
-
-// Serialises access to the single SQLite connection. SQLite in WAL mode
-// allows concurrent readers with separate connections; a pool is the next
-// step when measured load needs it (bench/RESULTS.md).
-class DatabaseHandle {
- public:
-  explicit DatabaseHandle(storage::Database db) : db_(std::move(db)) {}
-  template <class F>
-  auto with(F&& f) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return f(db_);
-  }
-  const std::string& path() const { return db_.path(); }
-
- private:
-  std::mutex mutex_;
-  storage::Database db_;
+  // Read-only connections for GET handlers (api/database_handle.h); 0 = none
+  // (GETs share the writer connection). Opened on the file of the Database
+  // given to Service; none for ":memory:". `ogns serve` passes its
+  // read_connections setting (one per hardware thread by default,
+  // server/server_config.h).
+  int read_connections = 2;
 };
 
 struct ServiceContext {

@@ -34,7 +34,7 @@ struct ServeFlags {
   std::string config_file;
   std::string listen, db, log_level;
   unsigned short port = 0;
-  int threads = 0, workers = 0;
+  int threads = 0, workers = 0, read_connections = 0;
   bool demo = false;
 };
 
@@ -64,6 +64,7 @@ void runServe(const ServeFlags& f, const CLI::App& cmd) {
   if (cmd.count("--db")) c.db_path = f.db;
   if (cmd.count("--threads")) c.http.threads = f.threads;
   if (cmd.count("--workers")) c.job_workers = f.workers;
+  if (cmd.count("--read-connections")) c.read_connections = f.read_connections;
   if (cmd.count("--log-level")) c.log_level = f.log_level;
 
   spdlog::set_level(spdlog::level::from_str(c.log_level));
@@ -75,7 +76,7 @@ void runServe(const ServeFlags& f, const CLI::App& cmd) {
     spdlog::warn("jobs interrupted by the last stop: {} re-queued, {} failed after too many attempts",
                  recovered.requeued, recovered.failed);
   }
-  api::Service service(api::ServiceConfig{c.db_path}, std::move(database), std::chrono::system_clock::now());
+  api::Service service(api::ServiceConfig{c.db_path, c.read_connections}, std::move(database), std::chrono::system_clock::now());
   api::JobRegistry registry;
   registerBuiltinJobs(registry);
   DemoSummary demo;
@@ -109,8 +110,9 @@ void runServe(const ServeFlags& f, const CLI::App& cmd) {
   }
   HttpServer server(c.http, service);
   const unsigned short port = server.bind();
-  spdlog::info("ogns {} ({}) serving on http://{}:{}; database {} (schema {}); {} job worker(s)", OGNS_VERSION,
-               OGNS_GIT_COMMIT, c.http.address, port, c.db_path, schema, c.job_workers);
+  spdlog::info("ogns {} ({}) serving on http://{}:{}; database {} (schema {}, {} read connection(s)); {} job worker(s)",
+               OGNS_VERSION, OGNS_GIT_COMMIT, c.http.address, port, c.db_path, schema,
+               service.context().db->readConnections(), c.job_workers);
   spdlog::info("configuration: {}", toJson(c).dump());
   if (!c.http.web_dir.empty()) {
     spdlog::info("dashboard at http://{}:{}/ (files from {})", c.http.address, port, c.http.web_dir);
@@ -149,6 +151,9 @@ void setupServe(CLI::App& app) {
   cmd->add_option("--db", f->db, "SQLite database file; created and migrated when missing [var/ogns.db]");
   cmd->add_option("--threads", f->threads, "HTTP I/O threads sharing one io_context [2]")->check(CLI::Range(1, 256));
   cmd->add_option("--workers", f->workers, "Job worker threads (OD runs, reprocessing) [1]")->check(CLI::Range(0, 64));
+  cmd->add_option("--read-connections", f->read_connections,
+                  "Read-only SQLite connections for GET handlers, 0 = GETs share the writer [one per hardware thread]")
+      ->check(CLI::Range(0, 256));
   cmd->add_flag("--demo", f->demo,
                 "On an empty database, first load the demo: a simulated CubeSat day (ogns simulate), eight target "
                 "cities, a smoothed RDEKF run, a fitted TLE, a draft schedule and an operator token in <db dir>/demo/token "

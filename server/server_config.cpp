@@ -3,6 +3,8 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <thread>
+#include <algorithm>
 
 #include "core/error.h"
 
@@ -32,6 +34,8 @@ int parseIntEnv(const char* name, const char* v, int lo, int hi) {
 }
 }  // namespace
 
+int defaultReadConnections() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+
 void applyConfigJson(ServerConfig& c, const Json& j, const std::string& source) {
   if (!j.is_object()) bad(source, "", "the configuration must be a JSON object");
   for (auto it = j.begin(); it != j.end(); ++it) {
@@ -43,6 +47,7 @@ void applyConfigJson(ServerConfig& c, const Json& j, const std::string& source) 
     else if (k == "database") c.db_path = get<std::string>(v, k, source);
     else if (k == "log_level") c.log_level = get<std::string>(v, k, source);
     else if (k == "job_workers") c.job_workers = get<int>(v, k, source);
+    else if (k == "read_connections") c.read_connections = get<int>(v, k, source);
     else if (k == "upload_dir") c.upload_dir = get<std::string>(v, k, source);
     else if (k == "web_dir") c.web_dir = get<std::string>(v, k, source);
     else if (k == "upload_limit_mb") c.upload_limit_bytes = get<std::size_t>(v, k, source) << 20;
@@ -71,6 +76,7 @@ void applyConfigJson(ServerConfig& c, const Json& j, const std::string& source) 
   }
   if (c.http.threads < 1 || c.http.threads > 256) bad(source, "threads", "must be 1..256");
   if (c.job_workers < 0 || c.job_workers > 64) bad(source, "job_workers", "must be 0..64");
+  if (c.read_connections < 0 || c.read_connections > 256) bad(source, "read_connections", "must be 0..256");
 }
 
 void applyConfigFile(ServerConfig& c, const std::string& path) {
@@ -93,6 +99,7 @@ void applyEnvironment(ServerConfig& c) {
   if (const char* v = std::getenv("OGNS_DB")) c.db_path = v;
   if (const char* v = std::getenv("OGNS_THREADS")) c.http.threads = parseIntEnv("OGNS_THREADS", v, 1, 256);
   if (const char* v = std::getenv("OGNS_WORKERS")) c.job_workers = parseIntEnv("OGNS_WORKERS", v, 0, 64);
+  if (const char* v = std::getenv("OGNS_READ_CONNECTIONS")) c.read_connections = parseIntEnv("OGNS_READ_CONNECTIONS", v, 0, 256);
   if (const char* v = std::getenv("OGNS_LOG_LEVEL")) c.log_level = v;
   if (const char* v = std::getenv("OGNS_UPLOAD_DIR")) c.upload_dir = v;
   if (const char* v = std::getenv("OGNS_WEB_DIR")) c.web_dir = v;
@@ -118,6 +125,7 @@ Json toJson(const ServerConfig& c) {
           {"database", c.db_path},
           {"log_level", c.log_level},
           {"job_workers", c.job_workers},
+          {"read_connections", c.read_connections},
           {"upload_dir", c.upload_dir},
           {"upload_limit_mb", c.upload_limit_bytes >> 20},
           {"web_dir", c.web_dir},

@@ -19,11 +19,18 @@ struct ReprocessConfig {
   int lookback_days = 2;
 };
 
+// One per hardware thread (at least 1).
+int defaultReadConnections();
+
 struct ServerConfig {
   HttpServerConfig http;
   std::string db_path = "var/ogns.db";
   std::string log_level = "info";
   int job_workers = 1;
+  // Read-only SQLite connections for GET handlers (api/database_handle.h):
+  // one per hardware thread by default, so cold GETs compute on every core;
+  // 0 = GETs share the writer connection.
+  int read_connections = defaultReadConnections();
   std::string upload_dir = "var/uploads";
   std::size_t upload_limit_bytes = 512ull << 20;  // 512 MiB
   // The dashboard's files (web/): empty = look next to the binary
@@ -43,7 +50,7 @@ struct ServerConfig {
 void applyConfigJson(ServerConfig& c, const nlohmann::json& j, const std::string& source);
 // Reads a config file (JSON with // comments). Throws Error(kIo/kParse).
 void applyConfigFile(ServerConfig& c, const std::string& path);
-// Applies OGNS_LISTEN, OGNS_PORT, OGNS_DB, OGNS_THREADS, OGNS_WORKERS,
+// Applies OGNS_LISTEN, OGNS_PORT, OGNS_DB, OGNS_THREADS, OGNS_WORKERS, OGNS_READ_CONNECTIONS,
 // OGNS_LOG_LEVEL, OGNS_UPLOAD_DIR, OGNS_WEB_DIR, OGNS_REPROCESS (on/off), OGNS_REPROCESS_TIME.
 void applyEnvironment(ServerConfig& c);
 // The effective configuration as JSON (for the start-up log and /v1/config).
