@@ -19,7 +19,7 @@ pkgs=(
   libexpat1-dev
   # storage
   libsqlite3-dev sqlite3
-  # server / api
+  # server / api (libssl-dev: HTTPS in the daemon through Boost.Beast's ssl_stream, and SHA-256)
   libboost-dev nlohmann-json3-dev libspdlog-dev libfmt-dev libcli11-dev libssl-dev
   # server: HTTP(S) client of scheduled sources (issue 20)
   libcurl4-openssl-dev

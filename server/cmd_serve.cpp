@@ -32,7 +32,8 @@ namespace {
 
 struct ServeFlags {
   std::string config_file;
-  std::string listen, db, log_level;
+  std::string listen, db, log_level, tls_cert, tls_key;
+  bool allow_plain_http_tokens = false;
   unsigned short port = 0;
   int threads = 0, workers = 0, read_connections = 0;
   bool demo = false;
@@ -66,6 +67,9 @@ void runServe(const ServeFlags& f, const CLI::App& cmd) {
   if (cmd.count("--workers")) c.job_workers = f.workers;
   if (cmd.count("--read-connections")) c.read_connections = f.read_connections;
   if (cmd.count("--log-level")) c.log_level = f.log_level;
+  if (cmd.count("--tls-cert")) c.http.tls_cert_file = f.tls_cert;
+  if (cmd.count("--tls-key")) c.http.tls_key_file = f.tls_key;
+  if (f.allow_plain_http_tokens) c.http.allow_plain_http_tokens = true;
 
   spdlog::set_level(spdlog::level::from_str(c.log_level));
   ensureDatabaseDir(c.db_path);
@@ -110,17 +114,27 @@ void runServe(const ServeFlags& f, const CLI::App& cmd) {
   }
   HttpServer server(c.http, service);
   const unsigned short port = server.bind();
-  spdlog::info("ogns {} ({}) serving on http://{}:{}; database {} (schema {}, {} read connection(s)); {} job worker(s)",
-               OGNS_VERSION, OGNS_GIT_COMMIT, c.http.address, port, c.db_path, schema,
+  const std::string scheme = server.tls() ? "https" : "http";
+  if (!server.tls() && !isLoopbackAddress(c.http.address)) {
+    if (c.http.allow_plain_http_tokens) {
+      spdlog::warn("plain HTTP on {} with --allow-plain-http-tokens: bearer tokens cross the network unencrypted",
+                   c.http.address);
+    } else {
+      spdlog::warn("plain HTTP on {}: requests with a bearer token that arrive over the network are refused "
+                   "(403 insecure_transport); give --tls-cert and --tls-key to serve HTTPS", c.http.address);
+    }
+  }
+  spdlog::info("ogns {} ({}) serving on {}://{}:{}; database {} (schema {}, {} read connection(s)); {} job worker(s)",
+               OGNS_VERSION, OGNS_GIT_COMMIT, scheme, c.http.address, port, c.db_path, schema,
                service.context().db->readConnections(), c.job_workers);
   spdlog::info("configuration: {}", toJson(c).dump());
   if (!c.http.web_dir.empty()) {
-    spdlog::info("dashboard at http://{}:{}/ (files from {})", c.http.address, port, c.http.web_dir);
+    spdlog::info("dashboard at {}://{}:{}/ (files from {})", scheme, c.http.address, port, c.http.web_dir);
   }
   if (demo.loaded) {
-    std::printf("%s\n", demoInstructions(demo, "http://" + c.http.address + ":" + std::to_string(port)).c_str());
+    std::printf("%s\n", demoInstructions(demo, scheme + "://" + c.http.address + ":" + std::to_string(port)).c_str());
     if (!c.http.web_dir.empty()) {
-      std::printf("the dashboard: open http://%s:%u/ and sign in with that token\n", c.http.address.c_str(),
+      std::printf("the dashboard: open %s://%s:%u/ and sign in with that token\n", scheme.c_str(), c.http.address.c_str(),
                   static_cast<unsigned>(port));
     }
     std::fflush(stdout);
@@ -154,6 +168,11 @@ void setupServe(CLI::App& app) {
   cmd->add_option("--read-connections", f->read_connections,
                   "Read-only SQLite connections for GET handlers, 0 = GETs share the writer [one per hardware thread]")
       ->check(CLI::Range(0, 256));
+  cmd->add_option("--tls-cert", f->tls_cert,
+                  "Serve HTTPS (TLS 1.2+) with this PEM certificate chain; needs --tls-key [plain HTTP]");
+  cmd->add_option("--tls-key", f->tls_key, "The certificate's PEM private key (unencrypted, mode 600)");
+  cmd->add_flag("--allow-plain-http-tokens", f->allow_plain_http_tokens,
+                "Accept bearer tokens over plain HTTP from non-loopback clients (trusted networks only)");
   cmd->add_flag("--demo", f->demo,
                 "On an empty database, first load the demo: a simulated CubeSat day (ogns simulate), eight target "
                 "cities, a smoothed RDEKF run, a fitted TLE, a draft schedule and an operator token in <db dir>/demo/token "

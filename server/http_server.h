@@ -1,5 +1,6 @@
 #pragma once
-// The HTTP/1.1 listener of `ogns serve`, on Boost.Beast over Asio.
+// The HTTP/1.1 listener of `ogns serve`, on Boost.Beast over Asio; HTTPS
+// (TLS 1.2+, OpenSSL through beast::ssl_stream) when a certificate is set.
 //
 // Shape follows Beast's advanced server: one io_context shared by N threads,
 // one strand per connection, a free request handler (api::Service::handle)
@@ -17,6 +18,7 @@
 #include <string>
 
 #include "api/service.h"
+#include "server/auth_failure_limiter.h"
 
 namespace ogns::server {
 
@@ -47,7 +49,26 @@ struct HttpServerConfig {
   // HEAD on every path outside /v1/ and /metrics. Empty = no dashboard
   // (those paths answer the API's JSON 404).
   std::string web_dir;
+  // TLS (issue 18): with both files set this listener speaks HTTPS only,
+  // TLS 1.2 or 1.3 (OpenSSL through Boost.Beast's ssl_stream; SSLv3, TLS 1.0
+  // and 1.1 are refused in the handshake). PEM files: the certificate chain
+  // (the server's certificate first, then intermediates) and its private key,
+  // unencrypted (no passphrase prompt in a daemon; keep it readable by the
+  // ogns user only). Read once at start: a renewed certificate needs a restart.
+  std::string tls_cert_file;
+  std::string tls_key_file;
+  // A request with a bearer token over plain HTTP that reached a non-loopback
+  // address of this machine is refused (403 insecure_transport): the token
+  // crossed the network in clear text. Loopback (127.0.0.0/8, ::1) is always
+  // allowed, also on a 0.0.0.0 listener. Set this only on a network you trust
+  // (or behind a TLS-terminating proxy on another machine).
+  bool allow_plain_http_tokens = false;
+  // Refused tokens per client address (server/auth_failure_limiter.h).
+  AuthFailureLimits auth_failures;
 };
+
+// True for 127.0.0.0/8, ::1 and IPv4-mapped 127.x addresses.
+bool isLoopbackAddress(const std::string& address);
 
 class HttpServer {
  public:
@@ -58,11 +79,14 @@ class HttpServer {
 
   // Opens and binds the listening socket; returns the bound port. Throws
   // ogns::Error(kIo) with a hint when the address is in use or invalid.
+  // (The constructor throws ogns::Error when the TLS certificate or key
+  // cannot be loaded, naming the file.)
   unsigned short bind();
   // Serves until stop() or (if handle_signals) SIGINT/SIGTERM. Blocks.
   void run(bool handle_signals = true);
   // Thread-safe; returns immediately, run() returns after the drain.
   void stop();
+  bool tls() const;
 
  private:
   struct Impl;

@@ -56,6 +56,11 @@ void applyConfigJson(ServerConfig& c, const Json& j, const std::string& source) 
     else if (k == "write_timeout_ms") c.http.write_timeout = std::chrono::milliseconds(get<long>(v, k, source));
     else if (k == "idle_timeout_ms") c.http.idle_timeout = std::chrono::milliseconds(get<long>(v, k, source));
     else if (k == "drain_timeout_ms") c.http.drain_timeout = std::chrono::milliseconds(get<long>(v, k, source));
+    else if (k == "tls_cert_file") c.http.tls_cert_file = get<std::string>(v, k, source);
+    else if (k == "tls_key_file") c.http.tls_key_file = get<std::string>(v, k, source);
+    else if (k == "allow_plain_http_tokens") c.http.allow_plain_http_tokens = get<bool>(v, k, source);
+    else if (k == "auth_failure_limit") c.http.auth_failures.max_failures = get<int>(v, k, source);
+    else if (k == "auth_failure_window_s") c.http.auth_failures.window = std::chrono::seconds(get<long>(v, k, source));
     else if (k == "reprocess") {
       if (!v.is_object()) bad(source, k, "must be an object");
       for (auto r = v.begin(); r != v.end(); ++r) {
@@ -77,6 +82,10 @@ void applyConfigJson(ServerConfig& c, const Json& j, const std::string& source) 
   if (c.http.threads < 1 || c.http.threads > 256) bad(source, "threads", "must be 1..256");
   if (c.job_workers < 0 || c.job_workers > 64) bad(source, "job_workers", "must be 0..64");
   if (c.read_connections < 0 || c.read_connections > 256) bad(source, "read_connections", "must be 0..256");
+  if (c.http.auth_failures.max_failures < 0) bad(source, "auth_failure_limit", "must be >= 0 (0 = no limit)");
+  if (c.http.auth_failures.window.count() < 1 || c.http.auth_failures.window.count() > 86400) {
+    bad(source, "auth_failure_window_s", "must be 1..86400");
+  }
 }
 
 void applyConfigFile(ServerConfig& c, const std::string& path) {
@@ -103,6 +112,8 @@ void applyEnvironment(ServerConfig& c) {
   if (const char* v = std::getenv("OGNS_LOG_LEVEL")) c.log_level = v;
   if (const char* v = std::getenv("OGNS_UPLOAD_DIR")) c.upload_dir = v;
   if (const char* v = std::getenv("OGNS_WEB_DIR")) c.web_dir = v;
+  if (const char* v = std::getenv("OGNS_TLS_CERT")) c.http.tls_cert_file = v;
+  if (const char* v = std::getenv("OGNS_TLS_KEY")) c.http.tls_key_file = v;
   if (const char* v = std::getenv("OGNS_REPROCESS")) {
     const std::string s(v);
     if (s == "on" || s == "1" || s == "true") c.reprocess.enabled = true;
@@ -134,6 +145,11 @@ Json toJson(const ServerConfig& c) {
           {"write_timeout_ms", c.http.write_timeout.count()},
           {"idle_timeout_ms", c.http.idle_timeout.count()},
           {"drain_timeout_ms", c.http.drain_timeout.count()},
+          {"tls_cert_file", c.http.tls_cert_file},
+          {"tls_key_file", c.http.tls_key_file},
+          {"allow_plain_http_tokens", c.http.allow_plain_http_tokens},
+          {"auth_failure_limit", c.http.auth_failures.max_failures},
+          {"auth_failure_window_s", c.http.auth_failures.window.count()},
           {"reprocess", {{"enabled", c.reprocess.enabled}, {"time_utc", c.reprocess.time_utc},
                          {"lookback_days", c.reprocess.lookback_days}}}};
 }

@@ -51,7 +51,8 @@ void applyConfigJson(ServerConfig& c, const nlohmann::json& j, const std::string
 // Reads a config file (JSON with // comments). Throws Error(kIo/kParse).
 void applyConfigFile(ServerConfig& c, const std::string& path);
 // Applies OGNS_LISTEN, OGNS_PORT, OGNS_DB, OGNS_THREADS, OGNS_WORKERS, OGNS_READ_CONNECTIONS,
-// OGNS_LOG_LEVEL, OGNS_UPLOAD_DIR, OGNS_WEB_DIR, OGNS_REPROCESS (on/off), OGNS_REPROCESS_TIME.
+// OGNS_LOG_LEVEL, OGNS_UPLOAD_DIR, OGNS_WEB_DIR, OGNS_TLS_CERT, OGNS_TLS_KEY,
+// OGNS_REPROCESS (on/off), OGNS_REPROCESS_TIME.
 void applyEnvironment(ServerConfig& c);
 // The effective configuration as JSON (for the start-up log and /v1/config).
 nlohmann::json toJson(const ServerConfig& c);

@@ -56,6 +56,17 @@ add_test(NAME readme.curl_tour
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/readme/readme_curl_tour.sh" "${PROJECT_SOURCE_DIR}" $<TARGET_FILE:ogns>)
 set_tests_properties(readme.curl_tour PROPERTIES LABELS "integration" SKIP_RETURN_CODE 77 TIMEOUT 300)
 
+# Security once the daemon leaves localhost (issue 18), with real clients:
+# the README tour over HTTPS, TLS versions with openssl s_client, tokens over
+# plain HTTP to a non-loopback address, the rate limit of refused tokens and
+# tokens kept out of the logs. plain_token skips (77) on a machine without a
+# non-loopback IPv4 address.
+foreach(mode tour protocols plain_token limits_logs)
+  add_test(NAME security.https_${mode}
+           COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/security/https_checks.sh" ${mode} "${PROJECT_SOURCE_DIR}" $<TARGET_FILE:ogns>)
+  set_tests_properties(security.https_${mode} PROPERTIES LABELS "integration" SKIP_RETURN_CODE 77 TIMEOUT 300)
+endforeach()
+
 # Real clients' checks of the daemon (issue 19 item 8): promtool on /metrics
 # and an OpenAPI validator on /v1/openapi.json; they skip (77) only when the
 # tool is missing (deploy/install-deps.sh installs both).
