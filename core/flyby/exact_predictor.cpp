@@ -134,11 +134,22 @@ std::vector<Pass> findPassesExact(const ItrfEphemeris& eph, std::span<const Targ
   const double g_rate_max =
       (std::sqrt(2.0 * kMuEarth / r_min) + kOmegaEarth * r_max) / std::max(r_min - r_site_max, 1.0e4);
 
+  // Seconds since start -> instant, clamped to [start, stop]: the span
+  // round-trips through a double, so start + seconds(span) can land a few
+  // attoseconds after a stop with fractional seconds, which an ephemeris
+  // with a hard end (Sgp4Ephemeris) refuses.
+  auto at = [&](double tau) {
+    if (tau >= span) return stop;
+    if (tau <= 0.0) return start;
+    const Instant t = start + Duration::seconds(tau);
+    return stop < t ? stop : t;
+  };
+
   // --- 1. coarse screening ----------------------------------------------------
   const auto n_coarse = static_cast<std::size_t>(std::ceil(span / h_c)) + 1;
   std::vector<Instant> tc(n_coarse);
   for (std::size_t i = 0; i < n_coarse; ++i)
-    tc[i] = start + Duration::seconds(std::min(span, static_cast<double>(i) * h_c));
+    tc[i] = at(static_cast<double>(i) * h_c);
   std::vector<StateItrf> sc(n_coarse);
   eph.statesAt(tc.data(), n_coarse, sc.data());
   std::vector<Eigen::Vector3d> uc(n_coarse);
@@ -201,7 +212,7 @@ std::vector<Pass> findPassesExact(const ItrfEphemeris& eph, std::span<const Targ
       smp.t.back() = b;
     }
     std::vector<Instant> ti(smp.t.size());
-    for (std::size_t i = 0; i < smp.t.size(); ++i) ti[i] = start + Duration::seconds(smp.t[i]);
+    for (std::size_t i = 0; i < smp.t.size(); ++i) ti[i] = at(smp.t[i]);
     smp.s.resize(smp.t.size());
     eph.statesAt(ti.data(), ti.size(), smp.s.data());
     n_fine_total += smp.t.size();
@@ -324,9 +335,9 @@ std::vector<Pass> findPassesExact(const ItrfEphemeris& eph, std::span<const Targ
         covered_until = set;
         Pass p;
         p.target = k;
-        p.rise = start + Duration::seconds(rise);
-        p.set = start + Duration::seconds(set);
-        p.culmination = start + Duration::seconds(best.t);
+        p.rise = at(rise);
+        p.set = at(set);
+        p.culmination = at(best.t);
         p.max_elevation_rad = std::asin(std::clamp(best.g + g.sin_mask, -1.0, 1.0));
         p.starts_at_window = starts_at_window;
         p.ends_at_window = ends_at_window;
@@ -335,18 +346,18 @@ std::vector<Pass> findPassesExact(const ItrfEphemeris& eph, std::span<const Targ
           if (!sun) sun = std::make_unique<SunElevation>(start + Duration::seconds(span / 2), opt.eop);
           const double min_sun = *targets[k].min_sun_elevation_rad;
           auto sfun = [&](double tau) {
-            return sun->elevation(targets[k].site, start + Duration::seconds(tau)) - min_sun;
+            return sun->elevation(targets[k].site, at(tau)) - min_sun;
           };
           const double s_rise = sfun(rise), s_set = sfun(set);
           if (s_rise < 0.0 && s_set < 0.0) continue;  // in darkness (passes last minutes; the Sun moves 0.25 deg/min)
           if (s_rise < 0.0) {
             rise = math::findRoot(sfun, rise, set, s_rise, s_set, tol);
-            p.rise = start + Duration::seconds(rise);
+            p.rise = at(rise);
             p.sun_clipped = true;
             p.starts_at_window = false;
           } else if (s_set < 0.0) {
             set = math::findRoot(sfun, rise, set, s_rise, s_set, tol);
-            p.set = start + Duration::seconds(set);
+            p.set = at(set);
             p.sun_clipped = true;
             p.ends_at_window = false;
           }

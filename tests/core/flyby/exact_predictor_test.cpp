@@ -172,6 +172,41 @@ TEST(ExactPredictorRef, InclinedOrbitAgreesWithBruteForceForManyTargets) {
   }
 }
 
+// An ephemeris that, like Sgp4Ephemeris, refuses any instant outside
+// [begin, end] -- the search must never sample past its window's end.
+class StrictSpan final : public ItrfEphemeris {
+ public:
+  StrictSpan(const ItrfEphemeris& inner, Instant b, Instant e) : inner_(inner), b_(b), e_(e) {}
+  StateItrf stateAt(const Instant& t) const override {
+    if (t < b_ || e_ < t) throw Error(ErrorCode::kOutOfRange, "outside the strict span", {.field = "t", .got = t.toIso8601()});
+    return inner_.stateAt(t);
+  }
+  Instant begin() const override { return b_; }
+  Instant end() const override { return e_; }
+  double minRadius() const override { return inner_.minRadius(); }
+  double maxRadius() const override { return inner_.maxRadius(); }
+
+ private:
+  const ItrfEphemeris& inner_;
+  Instant b_, e_;
+};
+
+// Regression: windows whose ends have fractional seconds (an API request
+// with end=...T06:00:30.001Z) once failed with "instant outside the SGP4
+// ephemeris span", because the last sample start + (stop - start) rounded
+// through a double landed a few hundred attoseconds after stop.
+TEST(ExactPredictor, FractionalWindowEndsNeverSamplePastTheSpan) {
+  const Instant t0 = Instant::fromUtc(2020, 12, 1, 6, 0, 0.0);
+  const CircularOrbit orbit(t0, 6378137.0 + 420e3, 51.6 * kDeg, 0.3, 0.0);
+  Target tg{"mid", Geodetic::fromDegrees(30, 10, 0), 0.0, std::nullopt};
+  for (int k = 0; k < 200; ++k) {
+    const Instant start = t0 + Duration::seconds(0.000731 * k);
+    const Instant stop = t0 + Duration::seconds(86400.0 + 30.001 + 0.0137 * k);
+    const StrictSpan eph(orbit, start, stop);
+    EXPECT_NO_THROW(findPassesExact(eph, std::span(&tg, 1), start, stop)) << "k = " << k << ", stop " << stop.toIso8601();
+  }
+}
+
 TEST(ExactPredictor, PassesCutByTheWindowAreMarked) {
   const Instant t0 = Instant::fromUtc(2007, 3, 21);
   const CircularOrbit orbit(t0, 6378137.0 + 500e3, 0.0, 0.0, -0.05);  // starts visible
