@@ -275,6 +275,7 @@ Computed computeSps(const Inputs& in, const Json& cfg, JobContext& ctx) {
     if (sol.has_velocity) s.v_itrf_mps = sol.v_itrf_mps;
     s.clock_bias_s = sol.clock_bias_m / gps::kSpeedOfLight;
     s.satellites_used = sol.used;
+    if (std::isfinite(sol.pl3d_m)) s.protection_level_m = sol.pl3d_m;
     if (!out.states.empty() && !(out.states.back().t < s.t)) continue;  // time order (unique per run)
     out.states.push_back(s);
   }
@@ -647,6 +648,7 @@ Json toJson(const storage::OdState& s) {
   j["clock_bias_s"] = s.clock_bias_s ? Json(*s.clock_bias_s) : Json(nullptr);
   j["sigma_position_m"] = s.sigma_position_m ? Json(*s.sigma_position_m) : Json(nullptr);
   j["satellites_used"] = s.satellites_used ? Json(*s.satellites_used) : Json(nullptr);
+  j["protection_level_m"] = s.protection_level_m ? Json(*s.protection_level_m) : Json(nullptr);
   return j;
 }
 

@@ -78,7 +78,7 @@ std::string statesCsv(const std::vector<storage::OdState>& states, const storage
   std::string out = "# ogns od-run " + std::to_string(run.id) + " (" + run.method + "), " + run.software_version +
                     "; frame ITRF; time GPS; units in the column names; empty = no value\n"
                     "time_utc,gps_week,gps_tow_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,clock_bias_s,sigma_position_m,"
-                    "satellites_used\n";
+                    "satellites_used,protection_level_m\n";
   char line[400];
   for (const storage::OdState& s : states) {
     const GpsWeekTow wt = s.t.gpsWeekTow();
@@ -95,6 +95,8 @@ std::string statesCsv(const std::vector<storage::OdState>& states, const storage
     n += s.sigma_position_m ? std::snprintf(line + n, room(), ",%.4f", *s.sigma_position_m)
                             : std::snprintf(line + n, room(), ",");
     n += s.satellites_used ? std::snprintf(line + n, room(), ",%d", *s.satellites_used) : std::snprintf(line + n, room(), ",");
+    n += s.protection_level_m ? std::snprintf(line + n, room(), ",%.2f", *s.protection_level_m)
+                              : std::snprintf(line + n, room(), ",");
     out.append(line, static_cast<std::size_t>(n));
     out += '\n';
   }

@@ -56,6 +56,8 @@ struct SimFlags {
   double buffer_s = 60.0, ttff_s = 180.0, min_off_gap_s = 600.0, power_w = 1.0;
   double sigma0_s = 0.1, rate_s_per_day = 0.5, k_sigma = 3.0;
   double meas_interval_s = 10.0, output_step_s = 1.0;
+  double sps_separability_sigmas = SpsOptions{}.raim.separability_sigmas;  // first-fix SPS (0 = no separability check)
+  double exclusion_memory_s = RdekfFineNavigatorConfig{}.exclusion_memory_s;
   rdekf::FilterFlags filter;
   bool flybys = false, json = false, quiet = false;
   std::string output;
@@ -238,6 +240,8 @@ nlohmann::ordered_json runJson(const Run& r, bool with_flybys, const ItrfEphemer
         jw["ic_utc"] = wr.ic_t.toIso8601(0);
         jw["ic_satellites"] = wr.ic_satellites;
         jw["ic_pdop"] = wr.ic_pdop;
+        jw["suspects_in"] = wr.suspects_in;
+        jw["suspects_out"] = wr.suspects_out;
         jw["ic_residual_rms_m"] = wr.ic_residual_rms_m;
         jw["ic_velocity_rms"] = wr.ic_velocity_rms;
         jw["ic_pos_err_m"] = (wr.ic_r_itrf_m - t.r_m).norm();
@@ -364,6 +368,9 @@ void runSim(SimFlags o) {
   fc.smoothing = setup.carrierSmoothing();
   fc.measurement_interval_s = o.meas_interval_s;
   fc.grid_start = start;
+  fc.sps.raim.separability = o.sps_separability_sigmas > 0.0;
+  if (fc.sps.raim.separability) fc.sps.raim.separability_sigmas = o.sps_separability_sigmas;
+  fc.exclusion_memory_s = o.exclusion_memory_s;
 
   std::vector<Run> runs;
   for (double mask : o.masks) {
@@ -508,6 +515,12 @@ void setupOgnsSim(CLI::App& app) {
   cmd->add_option("--timing-rate", o->rate_s_per_day, "its growth [s/day] (default 0.5)");
   cmd->add_option("--k-sigma", o->k_sigma, "margin = k x sigma (default 3)");
   cmd->add_option("--meas-interval", o->meas_interval_s, "one GPS measurement every [s] (default 10)");
+  cmd->add_option("--sps-separability", o->sps_separability_sigmas,
+                  "first-fix SPS: FDE identification margin [sigmas] (core/gnss/raim.h; 0 = no separability check)")
+      ->capture_default_str();
+  cmd->add_option("--exclusion-memory", o->exclusion_memory_s,
+                  "carry the SPS exclusion memory to the next window when it starts within this [s] (0 = none)")
+      ->capture_default_str();
   cmd->add_option("--output-step", o->output_step_s, "OGNS state rate [s] (default 1)");
   rdekf::addFilterOptions(cmd, o->filter);
   cmd->add_flag("--flybys", o->flybys, "also list every flyby (and, with --json, every window)");

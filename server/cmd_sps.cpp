@@ -54,6 +54,8 @@ struct SpsFlags {
   bool no_raim = false, no_memory = false, no_klobuchar = false, no_troposphere = false, json = false,
        quiet = false;
   double max_gdop = 30.0;
+  bool no_separability = false;
+  double separability_sigmas = 1.0;
 };
 
 template <class E>
@@ -110,7 +112,7 @@ void writeSolutionHeader(std::FILE* f, const SpsFlags& o, const SpsSolver& s, co
   std::fprintf(f,
                "gps_week,gps_tow_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,clock_bias_m,clock_drift_mps,sats_tracked,"
                "sats_used,sats_excluded,gdop,pdop,hdop,vdop,tdop,residual_rms_m,quality,velocity_method,"
-               "used,excluded,tag_tow_s\n");
+               "used,excluded,tag_tow_s,hpl_m,vpl_m,pl3d_m,mdb_max_m,fde_ambiguous\n");
 }
 
 // One CSV row. Numbers go through std::to_chars (shortest-exact fixed
@@ -196,6 +198,13 @@ void writeSolutionRow(std::FILE* f, const SpsSolution& s) {
   }
   w.sep();
   w.num(s.t_tag.gpsWeekTow().tow, 6);
+  // Protection levels (core/gnss/raim.h raimProtection): empty when no fault can be bounded.
+  for (double v : {s.hpl_m, s.vpl_m, s.pl3d_m, s.mdb_max_m}) {
+    w.sep();
+    if (s.has_position && std::isfinite(v)) w.num(v, 2);
+  }
+  w.sep();
+  w.num(static_cast<long long>(s.fde_ambiguous ? 1 : 0));
   w.flush(f);
 }
 
@@ -241,6 +250,8 @@ void runSps(const SpsFlags& o) {
   opt.smoothing_window = o.window;
   opt.raim.enabled = !o.no_raim;
   opt.exclusion_memory = !o.no_memory;
+  opt.raim.separability = !o.no_separability;
+  opt.raim.separability_sigmas = o.separability_sigmas;
   opt.raim.p_false_alarm = o.pfa;
   opt.sigma_code_m = o.sigma_code;
   opt.sigma_floor_m = o.sigma_floor;
@@ -367,6 +378,7 @@ void runSps(const SpsFlags& o) {
   for (int k = 0; k < kSpsQualityCount; ++k) q[spsQualityName(static_cast<SpsQuality>(k))] = st.by_quality[static_cast<std::size_t>(k)];
   j["quality"] = q;
   j["satellites_excluded"] = st.exclusions;
+  j["fde_ambiguous_epochs"] = st.ambiguous_epochs;
   j["clock_jumps"] = st.clock_jumps;
   j["code_phase_jumps"] = st.code_phase_jumps;
   json arcs;
@@ -443,6 +455,12 @@ void setupSps(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--no-raim", o->no_raim, "no residual test and no exclusion");
   cmd->add_flag("--no-exclusion-memory", o->no_memory, "re-test every satellite at every epoch (no memory of exclusions)");
+  cmd->add_flag("--no-separability", o->no_separability,
+                "exclude the largest studentized residual even when the fault hypotheses are not separable");
+  cmd->add_option("--separability-sigmas", o->separability_sigmas,
+                  "identification margin: the largest w-test must exceed the others by this many sigmas of their difference")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
   cmd->add_option("--sigma-code", o->sigma_code, "zenith code noise [m] (0: c1/p1/p2 0.3, iono-free 0.5)")
       ->check(CLI::Range(0.0, 100.0));
   cmd->add_option("--sigma-floor", o->sigma_floor, "ephemeris error floor added to every sigma [m]")

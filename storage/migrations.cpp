@@ -640,6 +640,13 @@ CREATE INDEX source_fetches_by_source ON source_fetches(source, id);
 CREATE INDEX source_fetches_by_url ON source_fetches(url, id);
 CREATE INDEX source_fetches_by_file ON source_fetches(file_id) WHERE file_id IS NOT NULL;
 )sql"},
+      // SPS integrity (issue 19 item 4): the 3-D protection level of each SPS
+      // state [m] (core/gnss/raim.h raimProtection); NULL for RDEKF/SGP4
+      // states and unbounded fixes. Plain portable SQL (SQLite and PostgreSQL).
+      {12, "od_state_protection_level",
+       R"sql(
+ALTER TABLE od_states ADD COLUMN protection_level_m REAL;
+)sql"},
   };
   return kMigrations;
 }

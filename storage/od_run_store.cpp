@@ -113,7 +113,7 @@ void OdRunStore::addStates(std::int64_t run_id, const std::vector<OdState>& stat
   db_.transaction([&] {
     Statement q = db_.prepare(
         "INSERT INTO od_states(run_id, t_gps, x_itrf_m, y_itrf_m, z_itrf_m, vx_itrf_mps, vy_itrf_mps, vz_itrf_mps, "
-        "clock_bias_s, sigma_position_m, satellites_used) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+        "clock_bias_s, sigma_position_m, satellites_used, protection_level_m) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     for (const OdState& s : states) {
       q.reset();
       q.bind(1, run_id).bind(2, s.t.gpsSeconds()).bind(3, s.r_itrf_m.x()).bind(4, s.r_itrf_m.y()).bind(5, s.r_itrf_m.z());
@@ -124,6 +124,7 @@ void OdRunStore::addStates(std::int64_t run_id, const std::vector<OdState>& stat
       }
       q.bind(9, s.clock_bias_s).bind(10, s.sigma_position_m);
       if (s.satellites_used) q.bind(11, *s.satellites_used); else q.bindNull(11);
+      q.bind(12, s.protection_level_m);
       q.run();
     }
   });
@@ -199,6 +200,7 @@ std::vector<OdState> OdRunStore::states(std::int64_t run_id, const Instant& t0, 
     s.clock_bias_s = q.optReal(7);
     s.sigma_position_m = q.optReal(8);
     if (!q.isNull(9)) s.satellites_used = static_cast<int>(q.int64(9));
+    s.protection_level_m = q.optReal(10);
     out.push_back(s);
   }
   return out;

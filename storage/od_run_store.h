@@ -62,6 +62,11 @@ struct OdState {
   std::optional<double> clock_bias_s;
   std::optional<double> sigma_position_m;  // 1-sigma 3D position uncertainty [m]
   std::optional<int> satellites_used;
+  // SPS states: the fix's 3-D protection level [m] (core/gnss/raim.h
+  // raimProtection: slope-based fault term at P_fa 1e-3 / P_md 1e-3, bounded
+  // below by the fault-free 1e-7 term); empty for other methods and for fixes
+  // whose faults cannot be bounded (no redundancy).
+  std::optional<double> protection_level_m;
 };
 
 class OdRunStore {

@@ -66,7 +66,7 @@ inline constexpr const char* kElementSetsOfObject =
 // States of an OD run with t0 <= t <= t1.
 inline constexpr const char* kStatesOfRunInWindow =
     "SELECT t_gps, x_itrf_m, y_itrf_m, z_itrf_m, vx_itrf_mps, vy_itrf_mps, vz_itrf_mps, clock_bias_s, "
-    "sigma_position_m, satellites_used FROM od_states WHERE run_id = ?1 AND t_gps >= ?2 AND t_gps <= ?3 "
+    "sigma_position_m, satellites_used, protection_level_m FROM od_states WHERE run_id = ?1 AND t_gps >= ?2 AND t_gps <= ?3 "
     "ORDER BY t_gps";
 
 // Flybys of a target overlapping [t0, t1] (set >= t0 and rise <= t1); ?3 is

@@ -1,8 +1,10 @@
 #include "core/gnss/raim.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/error.h"
 
@@ -89,6 +91,156 @@ bool leverages(std::span<const Eigen::Vector4d> g, std::span<const double> sigma
     h[i] = g[i].dot(ldlt.solve(g[i])) / (sigma[i] * sigma[i]);
   }
   return true;
+}
+
+double noncentralChiSquareCdf(double x, int dof, double lambda) {
+  if (dof < 1) throw Error(ErrorCode::kInvalidArgument, "chi-square degrees of freedom must be >= 1");
+  if (!(lambda >= 0.0) || lambda > 1400.0) {
+    throw Error(ErrorCode::kInvalidArgument, "noncentral chi-square: noncentrality must be in [0, 1400]");
+  }
+  if (x <= 0.0) return 0.0;
+  if (lambda == 0.0) return chiSquareCdf(x, dof);
+  const double a = 0.5 * dof, y = 0.5 * x, mu = 0.5 * lambda;
+  // Poisson weights p_j = e^-mu mu^j / j!, central CDFs P(a + j, y) by the
+  // downward recurrence P(a+j+1, y) = P(a+j, y) - y^(a+j) e^-y / Gamma(a+j+1).
+  double pj = std::exp(-mu);
+  double pa = gammaP(a, y);
+  double tj = std::exp(a * std::log(y) - y - std::lgamma(a + 1.0));
+  const int jmax = static_cast<int>(mu + 12.0 * std::sqrt(mu + 1.0) + 40.0);
+  double sum = 0.0;
+  for (int j = 0; j <= jmax; ++j) {
+    sum += pj * std::max(pa, 0.0);
+    pa -= tj;
+    tj *= y / (a + j + 1.0);
+    pj *= mu / (j + 1.0);
+  }
+  return std::clamp(sum, 0.0, 1.0);
+}
+
+RaimDetectionTable::RaimDetectionTable(double p_false_alarm, double p_missed, double p_fault_free)
+    : chi2_(p_false_alarm), p_md_(p_missed) {
+  if (!(p_missed > 0.0 && p_missed < 1.0)) {
+    throw Error(ErrorCode::kInvalidArgument, "RAIM missed-detection probability must be in (0, 1)",
+                {.field = "p_missed_detection", .expected = "0 < p < 1", .got = std::to_string(p_missed)});
+  }
+  if (!(p_fault_free > 0.0 && p_fault_free < 1.0)) {
+    throw Error(ErrorCode::kInvalidArgument, "RAIM fault-free integrity risk must be in (0, 1)",
+                {.field = "p_fault_free", .expected = "0 < p < 1", .got = std::to_string(p_fault_free)});
+  }
+  for (int k = 1; k <= ChiSquareThresholds::kMaxDof; ++k) {
+    const double thr = chi2_(k);
+    // F(thr; k, lambda) falls with lambda: bracket, then bisect.
+    double lo = 0.0, hi = 16.0;
+    while (hi < 1400.0 && noncentralChiSquareCdf(thr, k, hi) > p_missed) hi = std::min(2.0 * hi, 1400.0);
+    for (int i = 0; i < 60 && hi - lo > 1e-9 * hi; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (noncentralChiSquareCdf(thr, k, mid) > p_missed ? lo : hi) = mid;
+    }
+    lambda_[static_cast<std::size_t>(k)] = 0.5 * (lo + hi);
+  }
+  for (int d = 1; d <= 3; ++d) k_ff_[static_cast<std::size_t>(d)] = std::sqrt(chiSquareQuantile(1.0 - p_fault_free, d));
+}
+
+double RaimDetectionTable::lambda(int dof) const {
+  if (dof < 1) return std::numeric_limits<double>::quiet_NaN();
+  return lambda_[static_cast<std::size_t>(std::min(dof, ChiSquareThresholds::kMaxDof))];
+}
+
+namespace {
+
+// (G^T W G)^-1 of position-and-clock design rows; false when singular.
+bool normalInverse(std::span<const Eigen::Vector4d> g, std::span<const double> sigma, Eigen::Matrix4d& q) {
+  Eigen::Matrix4d n = Eigen::Matrix4d::Zero();
+  for (std::size_t i = 0; i < g.size(); ++i) n.noalias() += g[i] * g[i].transpose() / (sigma[i] * sigma[i]);
+  const Eigen::LDLT<Eigen::Matrix4d> ldlt(n);
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return false;
+  q = ldlt.solve(Eigen::Matrix4d::Identity());
+  return q.allFinite();
+}
+
+}  // namespace
+
+RaimProtection raimProtection(std::span<const Eigen::Vector4d> g, std::span<const double> sigma,
+                              const Eigen::Matrix3d& enu, const RaimDetectionTable& table) {
+  RaimProtection p;
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  const std::size_t n = g.size();
+  Eigen::Matrix4d q;
+  if (n < 4 || !normalInverse(g, sigma, q)) return p;
+  p.valid = true;
+  p.dof = static_cast<int>(n) - 4;
+  // Fault-free terms: the position covariance in the local axes.
+  const Eigen::Matrix3d qp = enu * q.topLeftCorner<3, 3>() * enu.transpose();
+  const double a = qp(0, 0), b = qp(1, 1), c = qp(0, 1);
+  const double d_major = std::sqrt(std::max(0.5 * (a + b) + std::sqrt(0.25 * (a - b) * (a - b) + c * c), 0.0));
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(qp, Eigen::EigenvaluesOnly);
+  p.hpl_ff_m = table.faultFreeK(2) * d_major;
+  p.vpl_ff_m = table.faultFreeK(1) * std::sqrt(std::max(qp(2, 2), 0.0));
+  p.pl3d_ff_m = table.faultFreeK(3) * std::sqrt(std::max(es.eigenvalues()(2), 0.0));
+  if (p.dof < 1) {
+    p.hpl_m = p.vpl_m = p.pl3d_m = p.mdb_max_m = kNaN;
+    return p;
+  }
+  const double lambda = table.lambda(p.dof);
+  double fh = 0.0, fv = 0.0, f3 = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double w = 1.0 / (sigma[i] * sigma[i]);
+    const Eigen::Vector4d k = q * g[i] * w;  // column i of K = Q G^T W
+    const double h = g[i].dot(k);            // leverage h_ii
+    const double red = std::max(1.0 - h, 1e-9);
+    const double mdb = sigma[i] * std::sqrt(lambda / red);
+    const Eigen::Vector3d dp = enu * k.head<3>();  // position change per metre of bias, local axes
+    fh = std::max(fh, dp.head<2>().norm() * mdb);
+    fv = std::max(fv, std::abs(dp.z()) * mdb);
+    const double s3 = k.head<3>().norm() * sigma[i] / std::sqrt(red);
+    if (s3 > p.slope3d_max) {
+      p.slope3d_max = s3;
+      p.worst = static_cast<int>(i);
+    }
+    f3 = std::max(f3, k.head<3>().norm() * mdb);
+    p.mdb_max_m = std::max(p.mdb_max_m, mdb);
+  }
+  p.hpl_m = std::max(fh, p.hpl_ff_m);
+  p.vpl_m = std::max(fv, p.vpl_ff_m);
+  p.pl3d_m = std::max(f3, p.pl3d_ff_m);
+  return p;
+}
+
+int separabilityGroup(std::span<const Eigen::Vector4d> g, std::span<const double> sigma,
+                      std::span<const double> residual, double sigmas, std::span<std::uint8_t> inseparable,
+                      double& max_rho) {
+  // Hypotheses whose w-tests correlate this closely are one hypothesis.
+  constexpr double kRhoSame = 0.98;
+  max_rho = 0.0;
+  const std::size_t n = g.size();
+  Eigen::Matrix4d q;
+  if (n < 5 || !normalInverse(g, sigma, q)) return -1;
+  constexpr std::size_t kMax = 64;
+  if (n > kMax) throw Error(ErrorCode::kInvalidArgument, "separabilityGroup: more than 64 observations");
+  std::array<double, kMax> qvd, w;
+  std::array<Eigen::Vector4d, kMax> qg;
+  int k = -1;
+  double wk = -1.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    qg[i] = q * g[i];
+    qvd[i] = std::max(sigma[i] * sigma[i] - g[i].dot(qg[i]), 1e-12 * sigma[i] * sigma[i]);
+    w[i] = residual[i] / std::sqrt(qvd[i]);
+    inseparable[i] = 0;
+    if (std::abs(w[i]) > wk) {
+      wk = std::abs(w[i]);
+      k = static_cast<int>(i);
+    }
+  }
+  const std::size_t ku = static_cast<std::size_t>(k);
+  inseparable[ku] = 1;
+  for (std::size_t j = 0; j < n; ++j) {
+    if (j == ku) continue;
+    const double rho = std::abs(-g[ku].dot(qg[j]) / std::sqrt(qvd[ku] * qvd[j]));
+    max_rho = std::max(max_rho, rho);
+    const double margin = wk - std::abs(w[j]);
+    if (rho >= kRhoSame || margin < sigmas * std::sqrt(2.0 * std::max(1.0 - rho, 0.0))) inseparable[j] = 1;
+  }
+  return k;
 }
 
 }  // namespace ogns

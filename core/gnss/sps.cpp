@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/error.h"
 #include "core/frames/geodetic.h"
@@ -38,6 +39,16 @@ constexpr double kTwoPi = 6.283185307179586;
 // sigmas for kReadmitEpochs consecutive epochs is used again.
 constexpr double kReadmitSigmas = 3.0;
 constexpr int kReadmitEpochs = 3;
+
+// An inseparable group (or a subset of it) is excluded only when the
+// satellites left give at most this PDOP; otherwise the exclusion is refused
+// (kRaimFailed). (Simulated 600 km day, seed 2, 16:44 GPS: G18 excluded
+// instead of G10, PDOP 7.9, 66 m off.)
+constexpr double kMaxGroupExclusionPdop = 5.0;
+
+// Subset search in an inseparable group: the smallest protection level must
+// be at most this fraction of the next passing candidate's.
+constexpr double kSubsetPlMargin = 0.5;
 
 // Receivers closer to the Earth's centre than this are not yet located (cold
 // start from the centre): no elevations, masks or atmosphere yet [m].
@@ -203,6 +214,7 @@ SpsSolver::SpsSolver(const EphemerisSource& ephemeris, const SpsOptions& options
       avail_(a),
       klobuchar_(klobuchar),
       thresholds_(options.raim.p_false_alarm),
+      detection_(options.raim.p_false_alarm, options.raim.p_missed_detection, options.raim.p_fault_free),
       work_(std::make_unique<Work>()) {
   auto missing = [](const std::string& what, const std::string& need) {
     throw Error(ErrorCode::kInvalidArgument, "the observation file has no " + need + ": " + what + " is not possible",
@@ -299,6 +311,23 @@ void SpsSolver::reset() {
   if (opt_.receiver == ReceiverClass::kAuto) receiver_ = ReceiverClass::kAuto;
 }
 
+std::vector<SatelliteId> SpsSolver::suspects() const {
+  std::vector<SatelliteId> v;
+  for (int prn = 1; prn <= 32; ++prn) {
+    if (sat_[static_cast<std::size_t>(prn)].suspect) v.push_back({GnssSystem::kGps, prn});
+  }
+  return v;
+}
+
+void SpsSolver::markSuspect(std::span<const SatelliteId> sats) {
+  for (const SatelliteId& id : sats) {
+    if (id.system != GnssSystem::kGps || id.prn < 1 || id.prn > 32) continue;
+    SatState& s = sat_[static_cast<std::size_t>(id.prn)];
+    s.suspect = true;
+    s.consistent_epochs = 0;
+  }
+}
+
 GpsSignal SpsSolver::signal() const {
   switch (observable_) {
     case SpsObservable::kC1: return GpsSignal::kL1CA;
@@ -369,6 +398,7 @@ void SpsSolver::finishEpoch(const SpsEpoch&, SpsSolution& out) {
   stats_.by_quality[static_cast<std::size_t>(out.quality)]++;
   if (out.has_position) ++stats_.with_position;
   stats_.exclusions += out.excluded;
+  if (out.fde_ambiguous) ++stats_.ambiguous_epochs;
   if (out.clock_jump) ++stats_.clock_jumps;
   stats_.velocity_by_method[static_cast<std::size_t>(out.has_velocity ? out.velocity_method : VelocityMethod::kNone)]++;
   stats_.velocity_exclusions += out.velocity_excluded;
@@ -730,6 +760,8 @@ bool SpsSolver::solveBest(const SpsEpoch& epoch, SpsSolution& out) {
     int iterations = 0, excluded = 0, held_out = 0, dof = 0;
     double t = 0.0, thr = 0.0;
     SpsQuality quality = SpsQuality::kNoSolution;
+    bool ambiguous = false;  // inseparable hypotheses met (see SpsSolution::fde_ambiguous)
+    int group = 0;           // size of the largest inseparable group
   };
   auto fixWithFde = [&](Eigen::Vector3d r, double b, bool atmosphere) -> FixResult {
     FixResult fr;
@@ -773,10 +805,20 @@ bool SpsSolver::solveBest(const SpsEpoch& epoch, SpsSolution& out) {
         // test all satellites again. (GRACE-A 2007-03-21 08:56:40: 4 clean
         // satellites at PDOP 20 give 9.7 m, the 5 with G25's 14 m code
         // bias 36.8 m, validated by a test with one degree of freedom.)
+        // With the separability check, also PDOP <= kMaxGroupExclusionPdop
+        // when the full set has two or more degrees of freedom (6+
+        // satellites), so that its test can identify: 4 satellites at PDOP
+        // 13-15 turned 4 m code errors into 55-60 m (simulated 500 km day,
+        // seed 6, 10:58 GPS; 550 km, seed 7, 11:36). (The same for 5+ held-in
+        // satellites fixed a 52 m epoch of another simulated day but brought
+        // G25's bias back on GRACE-A, 11:54 UTC, 36 m: not done.)
         std::array<Eigen::Vector3d, 4> l4;
         for (std::size_t j = 0; j < 4; ++j) l4[j] = w.los[idx[j]];
         const Dops d = computeDops(l4, w.enu);
-        if (!d.valid || d.gdop > opt_.max_gdop) {
+        std::size_t n_all = 0;
+        for (std::size_t i = 0; i < w.n; ++i) n_all += (w.usable[i] && !w.masked[i]) ? 1 : 0;
+        const bool too_weak = opt_.raim.separability && n_all >= 6 && d.valid && d.pdop > kMaxGroupExclusionPdop;
+        if (!d.valid || d.gdop > opt_.max_gdop || too_weak) {
           for (std::size_t i = 0; i < w.n; ++i) w.active[i] = w.usable[i] && !w.masked[i];
           fr.held_out = 0;
           continue;
@@ -813,6 +855,148 @@ bool SpsSolver::solveBest(const SpsEpoch& epoch, SpsSolution& out) {
           !leverages(std::span(g.data(), m), std::span(sg.data(), m), 4, std::span(h.data(), m))) {
         fr.quality = SpsQuality::kRaimFailed;
         return fr;
+      }
+      if (opt_.raim.separability) {
+        // Identification with a separability check (raim.h
+        // separabilityGroup): when the observed w-tests cannot tell the
+        // largest from others, excluding only the largest may remove a good
+        // satellite and keep the faulty one (GRACE-A 2007-03-21 04:54 UTC:
+        // the zenith G07 excluded instead of G02, the fix 64 m off with a
+        // 0.46 m residual RMS). The inseparable group is excluded together
+        // when at least min_remaining satellites stay to test the rest;
+        // otherwise the exclusion is refused and the fix is not trusted.
+        std::array<double, kMaxSats> rv;
+        std::array<std::uint8_t, kMaxSats> grp;
+        for (std::size_t j = 0; j < m; ++j) rv[j] = w.resid[idx[j]];
+        double max_rho = 0.0;
+        const int kk = separabilityGroup(std::span(g.data(), m), std::span(sg.data(), m), std::span(rv.data(), m),
+                                         opt_.raim.separability_sigmas, std::span(grp.data(), m), max_rho);
+        if (kk < 0) {
+          fr.quality = SpsQuality::kRaimFailed;
+          return fr;
+        }
+        int gs = 0;
+        for (std::size_t j = 0; j < m; ++j) gs += grp[j];
+        if (gs > 1) {
+          fr.ambiguous = true;
+          fr.group = std::max(fr.group, gs);
+          bool refuse = static_cast<int>(m) - gs < opt_.raim.min_remaining || fr.excluded + gs > opt_.raim.max_exclusions;
+          if (!refuse) {
+            // The rest must still be a geometry worth publishing: a group
+            // exclusion that leaves PDOP 21 (GRACE-A 04:54:16 UTC, a fresh
+            // solver: G02, G07, G10 out, 5 left) passes its test with the
+            // raw code noise amplified to 64 m, and the memory then keeps
+            // the zenith satellite out. Refusing instead leaves the epoch
+            // kRaimFailed; the next epoch tests again.
+            std::array<Eigen::Vector3d, kMaxSats> lr;
+            std::size_t nr = 0;
+            for (std::size_t j = 0; j < m; ++j) {
+              if (!grp[j]) lr[nr++] = w.los[idx[j]];
+            }
+            const Dops d = computeDops(std::span(lr.data(), nr), w.enu);
+            refuse = !d.valid || d.pdop > kMaxGroupExclusionPdop;
+          }
+          if (refuse && gs <= 6) {
+            // Subset search inside the inseparable group (single and pair
+            // exclusions that leave min_remaining satellites): of the subsets
+            // whose fit passes the test, the one with the smallest 3-D
+            // protection level (raimProtection) is excluded. The wrong
+            // single exclusion of a zenith satellite passes with a small
+            // residual but its fix is poorly protected (GRACE-A 04:54:16 UTC:
+            // G07 out, PDOP 6.7, 64 m off; G02 + G10 out, PDOP 2.2, 9 m).
+            // This is how ARAIM chooses among exclusion candidates by their
+            // protection after exclusion (Blanch et al. 2015, "Baseline
+            // advanced RAIM user algorithm and possible improvements", IEEE
+            // TAES 51(1)), restricted to the inseparable group.
+            std::array<std::size_t, 6> members;
+            std::size_t nm = 0;
+            for (std::size_t j = 0; j < m; ++j) {
+              if (grp[j]) members[nm++] = idx[j];
+            }
+            std::array<std::uint8_t, kMaxSats> saved;
+            std::copy(w.active.begin(), w.active.end(), saved.begin());
+            double best_pl = std::numeric_limits<double>::infinity(), second_pl = best_pl;
+            std::size_t best_a = kMaxSats, best_b = kMaxSats;
+            for (std::size_t a = 0; a < nm; ++a) {
+              for (std::size_t bb = a; bb < nm; ++bb) {
+                const int out_n = bb == a ? 1 : 2;
+                if (static_cast<int>(m) - out_n < opt_.raim.min_remaining) continue;
+                std::copy(saved.begin(), saved.end(), w.active.begin());
+                w.active[members[a]] = 0;
+                w.active[members[bb]] = 0;
+                Eigen::Vector3d r2 = r;
+                double b2 = b;
+                int it2 = 0;
+                if (!fit(r2, b2, atmosphere, it2)) continue;
+                std::array<Eigen::Vector4d, kMaxSats> g2;
+                std::array<double, kMaxSats> s2;
+                std::size_t m2 = 0;
+                double t2 = 0.0;
+                for (std::size_t i = 0; i < w.n; ++i) {
+                  if (!w.active[i]) continue;
+                  g2[m2] = Eigen::Vector4d(-w.los[i].x(), -w.los[i].y(), -w.los[i].z(), 1.0);
+                  s2[m2] = w.sigma[i];
+                  t2 += (w.resid[i] / w.sigma[i]) * (w.resid[i] / w.sigma[i]);
+                  ++m2;
+                }
+                if (m2 < 5 || t2 > thresholds_(static_cast<int>(m2) - 4)) continue;
+                std::array<Eigen::Vector3d, kMaxSats> l2;
+                for (std::size_t j = 0; j < m2; ++j) l2[j] = -g2[j].head<3>();
+                const Dops d2 = computeDops(std::span(l2.data(), m2), w.enu);
+                if (!d2.valid || d2.pdop > kMaxGroupExclusionPdop) continue;  // as for the group
+                const RaimProtection pl =
+                    raimProtection(std::span(g2.data(), m2), std::span(s2.data(), m2), w.enu, detection_);
+                if (!pl.valid) continue;
+                if (pl.pl3d_m < best_pl) {
+                  second_pl = best_pl;
+                  best_pl = pl.pl3d_m;
+                  best_a = members[a];
+                  best_b = members[bb];
+                } else {
+                  second_pl = std::min(second_pl, pl.pl3d_m);
+                }
+              }
+            }
+            std::copy(saved.begin(), saved.end(), w.active.begin());
+            // The choice must be clear: the only passing candidate, or one
+            // whose protection level is at most half the next one's
+            // (GRACE-A 11:54:26 UTC: two passing candidates, the smaller
+            // PL 691 m and 36.6 m off; refused instead).
+            if (best_a < kMaxSats && best_pl <= kSubsetPlMargin * second_pl) {
+              w.active[best_a] = 0;
+              w.active[best_b] = 0;
+              fr.excluded += best_a == best_b ? 1 : 2;
+              continue;
+            }
+          }
+          if (refuse) {
+            fr.quality = SpsQuality::kRaimFailed;
+            return fr;
+          }
+          for (std::size_t j = 0; j < m; ++j) {
+            if (grp[j]) w.active[idx[j]] = 0;
+          }
+          fr.excluded += gs;
+          continue;
+        }
+        // A separable single exclusion must leave a publishable geometry too
+        // (simulated 400 km day, seed 5, 18:11 GPS: G15 out, PDOP 9.5, the
+        // fix 52 m off); otherwise it is refused.
+        {
+          std::array<Eigen::Vector3d, kMaxSats> lr;
+          std::size_t nr = 0;
+          for (std::size_t j = 0; j < m; ++j) {
+            if (j != static_cast<std::size_t>(kk)) lr[nr++] = w.los[idx[j]];
+          }
+          const Dops d = computeDops(std::span(lr.data(), nr), w.enu);
+          if (!d.valid || d.pdop > kMaxGroupExclusionPdop) {
+            fr.quality = SpsQuality::kRaimFailed;
+            return fr;
+          }
+        }
+        w.active[idx[static_cast<std::size_t>(kk)]] = 0;
+        ++fr.excluded;
+        continue;
       }
       double worst = -1.0;
       std::size_t wi = idx[0];
@@ -872,6 +1056,26 @@ bool SpsSolver::solveBest(const SpsEpoch& epoch, SpsSolution& out) {
   out.raim_statistic = fr.t;
   out.raim_threshold = fr.thr;
   out.raim_dof = fr.dof;
+  out.fde_ambiguous = fr.ambiguous;
+  out.ambiguous_group = fr.group;
+  if (opt_.raim.enabled && fr.quality != SpsQuality::kRaimFailed) {
+    std::array<Eigen::Vector4d, kMaxSats> gp;
+    std::array<double, kMaxSats> sp;
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < w.n; ++i) {
+      if (!w.active[i]) continue;
+      gp[k] = Eigen::Vector4d(-w.los[i].x(), -w.los[i].y(), -w.los[i].z(), 1.0);
+      sp[k++] = w.sigma[i];
+    }
+    const RaimProtection pl = raimProtection(std::span(gp.data(), k), std::span(sp.data(), k),
+                                             w.geo_valid ? w.enu : enuRotation(fr.r), detection_);
+    if (pl.valid) {
+      out.hpl_m = pl.hpl_m;
+      out.vpl_m = pl.vpl_m;
+      out.pl3d_m = pl.pl3d_m;
+      out.mdb_max_m = pl.mdb_max_m;
+    }
+  }
   std::size_t nu = 0;
   double ss = 0.0;
   for (std::size_t i = 0; i < w.n; ++i) {

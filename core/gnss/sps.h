@@ -59,6 +59,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <span>
@@ -188,6 +189,22 @@ struct SpsSolution {
   bool clock_jump = false;
   double clock_jump_m = 0.0;     // size of the detected receiver clock jump [m]
   bool weak_geometry = false;    // a fix was computed but its GDOP exceeds max_gdop: not published
+  // Integrity of the published fix (core/gnss/raim.h raimProtection, at
+  // SpsOptions::raim's P_fa, P_md and fault-free risk): horizontal (local
+  // geodetic axes), vertical and 3-D protection levels [m]. NaN when no fault
+  // can be bounded: no redundancy (4 satellites), RAIM off, thesis mode, or a
+  // failed test (kRaimFailed).
+  double hpl_m = std::numeric_limits<double>::quiet_NaN();
+  double vpl_m = std::numeric_limits<double>::quiet_NaN();
+  double pl3d_m = std::numeric_limits<double>::quiet_NaN();
+  double mdb_max_m = std::numeric_limits<double>::quiet_NaN();  // largest minimal detectable bias [m]
+  // FDE met single-fault hypotheses it could not separate (raim.h
+  // separabilityGroup): the group was excluded together when enough
+  // satellites stayed to test the rest, otherwise the exclusion was refused
+  // and the fix flagged kRaimFailed. `ambiguous_group`: satellites in the
+  // largest such group.
+  bool fde_ambiguous = false;
+  int ambiguous_group = 0;
 };
 
 struct SpsStats {
@@ -196,6 +213,7 @@ struct SpsStats {
   std::int64_t with_position = 0;
   std::array<std::int64_t, kSpsQualityCount> by_quality{};
   std::int64_t exclusions = 0;         // satellites excluded by FDE, all epochs
+  std::int64_t ambiguous_epochs = 0;   // epochs whose FDE met inseparable hypotheses (SpsSolution::fde_ambiguous)
   std::int64_t clock_jumps = 0;        // receiver clock jumps (clock estimate)
   std::int64_t code_phase_jumps = 0;   // common code-vs-phase jumps absorbed by the smoothers
   std::array<std::int64_t, kArcBreakKinds> arc_breaks{};  // by ArcBreak bit
@@ -245,6 +263,15 @@ class SpsSolver {
   // Forgets every per-satellite and per-epoch state (arcs, smoothers, a priori).
   void reset();
 
+  // The exclusion memory: GPS satellites excluded by FDE at an earlier epoch
+  // and not yet readmitted. A caller that runs a new solver per receiver
+  // window (core/ogns/rdekf_fine_navigator.h) carries them over with
+  // markSuspect: such satellites are held out like any other suspect and
+  // readmitted after 3 consecutive epochs consistent with the fix of the
+  // others. Non-GPS or out-of-range PRNs are ignored.
+  std::vector<SatelliteId> suspects() const;
+  void markSuspect(std::span<const SatelliteId> sats);
+
  private:
   struct SatState {
     SatelliteArc arc;
@@ -279,6 +306,7 @@ class SpsSolver {
   ReceiverClass receiver_ = ReceiverClass::kAuto;
   double sigma_code_ = 1.0;
   ChiSquareThresholds thresholds_;
+  RaimDetectionTable detection_;
   SpsStats stats_;
   std::array<SatState, 33> sat_{};  // GPS PRN 1..32
   std::int64_t epoch_index_ = 0;    // index of the epoch being solved

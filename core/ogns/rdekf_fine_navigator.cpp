@@ -121,12 +121,18 @@ FineArc RdekfFineNavigator::run(const Instant& gps_on, const Instant& first_fix,
   auto lo = std::lower_bound(sps_epochs_.begin(), sps_epochs_.end(), first_fix,
                              [](const SpsEpoch& e, const Instant& t) { return e.t_tag < t; });
   SpsSolver solver(gps_, config_.sps, availability_);
+  if (config_.exclusion_memory_s > 0.0 && !suspects_.empty() &&
+      (first_fix - suspects_t_).toSeconds() <= config_.exclusion_memory_s) {
+    solver.markSuspect(suspects_);
+    rec.suspects_in = static_cast<int>(suspects_.size());
+  }
   SpsSolution sol;
   std::optional<orbit::KinematicFix> first_valid;
   std::optional<orbit::InitialCondition> ic;
   std::optional<orbit::RdekfRunResult> run_result;
   int with_fix = 0;
-  for (auto it = lo; it != sps_epochs_.end() && it->t_tag < gps_off; ++it) {
+  auto it = lo;
+  for (; it != sps_epochs_.end() && it->t_tag < gps_off; ++it) {
     ++rec.sps_epochs;
     if (!solver.solve(*it, sol) || !validated(sol.quality)) continue;
     const orbit::KinematicFix fix = toFix(sol);
@@ -154,6 +160,20 @@ FineArc RdekfFineNavigator::run(const Instant& gps_on, const Instant& first_fix,
     if (consistent || rec.ic_rejected + 1 >= config_.max_ic_candidates) break;
     ++rec.ic_rejected;
   }
+  // The rest of the window through the SPS as well (a few microseconds per
+  // epoch): its exclusion memory at GPS_OFF goes to the next window.
+  if (it != sps_epochs_.end() && it->t_tag < gps_off) ++it;
+  for (; it != sps_epochs_.end() && it->t_tag < gps_off; ++it) solver.solve(*it, sol);
+  // The satellites held out at the window's last epoch: a satellite that set
+  // while suspect is never re-tested, and carrying every such one delayed the
+  // next IC by 180 s in the joint 23-target run (8 suspects, 5 satellites
+  // left; GRACE-A 19:44 UTC).
+  suspects_.clear();
+  for (const SpsSatelliteResult& r : sol.sats) {
+    if (r.status == SpsSatelliteStatus::kExcluded) suspects_.push_back(r.sat);
+  }
+  suspects_t_ = gps_off;
+  rec.suspects_out = static_cast<int>(suspects_.size());
   if (!ic) {
     rec.initial_condition = "no validated SPS fix in the window";
     arc.note = rec.initial_condition;

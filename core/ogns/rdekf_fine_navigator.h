@@ -5,9 +5,10 @@
 // with one GPS measurement epoch every `measurement_interval_s` (the thesis:
 // 10 s) until the receiver is switched off.
 //
-// Per window, causally and with nothing from outside the window:
+// Per window, causally:
 //   1. a fresh SPS solver is fed the receiver epochs from the first fix
-//      (GPS_ON + TTFF) on; the first epoch whose fix is validated (RAIM
+//      (GPS_ON + TTFF) on, with the exclusion memory of the previous window
+//      (`exclusion_memory_s`: the one thing carried across windows); the first epoch whose fix is validated (RAIM
 //      passed, with or without exclusions) and carries a carrier-phase (or
 //      Doppler) velocity gives the initial condition "SPS position + best
 //      velocity" (orbit::initialFromSpsAndCarrierPhase). When no fix in the
@@ -51,6 +52,11 @@ struct RdekfFineNavigatorConfig {
   double measurement_interval_s = 10.0;        // one measurement epoch per slot [s] (thesis: 10 s)
   int max_ic_epochs = 12;                      // epochs to wait for a fix with velocity before differencing
   int max_ic_candidates = 6;                   // ICs tried when the filter's first update rejects them (step 1)
+  // Exclusion memory across receiver windows: the satellites the window's
+  // SPS held out (excluded) at its last epoch are suspect in the next window's
+  // fresh solver when it switches on within this time [s] (the receiver
+  // keeps its almanac and its list of bad satellites while off); 0 = none.
+  double exclusion_memory_s = 7200.0;
   Instant grid_start;                          // output grid origin (OgnsConfig::start)
   EarthOrientation eop;                        // of the filter's arc frames
 };
@@ -75,6 +81,8 @@ class RdekfFineNavigator final : public FineNavigator {
     double ic_delay_s = 0.0;        // initial condition time - first_fix [s]
     int sps_epochs = 0;             // epochs given to SPS before the initial condition
     int ic_rejected = 0;            // earlier candidate ICs the filter's first update rejected
+    int suspects_in = 0;            // satellites carried over as suspect from the previous window
+    int suspects_out = 0;           // satellites suspect at the end of this window
     // The fix the initial condition was taken from (diagnostics; all zero without one).
     Instant ic_t;
     Eigen::Vector3d ic_r_itrf_m = Eigen::Vector3d::Zero(), ic_v_itrf_mps = Eigen::Vector3d::Zero();
@@ -91,6 +99,8 @@ class RdekfFineNavigator final : public FineNavigator {
   const std::vector<orbit::MeasurementEpoch>& epochs_;
   RdekfFineNavigatorConfig config_;
   std::vector<WindowRecord> records_;
+  std::vector<SatelliteId> suspects_;  // exclusion memory at the end of the last window
+  Instant suspects_t_;                 // its time (GPS_OFF of that window)
 };
 
 }  // namespace ogns

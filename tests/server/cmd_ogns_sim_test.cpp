@@ -241,6 +241,34 @@ TEST(OgnsSimRef, ExactPredictorOnTheRdekfProductMatchesTheTruthWithinOneSecond) 
   }
 }
 
+// Issue 19 item 4: the worst flyby of the day's OGNS runs, Cairo 04:54 UTC
+// at the 0 deg mask with a 30 s buffer, was 38.2 m: the window's fresh SPS
+// excluded the zenith G07 instead of G02 (PDOP 6.7, the IC 64 m off). With
+// the separability check (core/gnss/raim.h separabilityGroup) the IC is
+// 2.2 m off and the flyby 2.09 m; over all 23 targets at 0 deg with the
+// 30 s buffer the worst flyby is 7.48 m (bench/RESULTS.md). Bound: the
+// issue's 10 m, every flyby of the run covered.
+TEST(OgnsSimRef, CairoZeroMaskThirtySecondBufferWithinTenMetres) {
+  REQUIRE_GRACE_A();
+  const std::string dir = test::sharedData("grace-a-2007-080/");
+  const std::string out = ::testing::TempDir() + "/ogns_sim_cairo.json";
+  runOgns({"ogns-sim", "--obs", dir + "graa0800.07o.gz", "--nav", dir + "brdc0800.07n.gz", "--truth",
+           dir + "GRAA_07_080.sp3.gz", "--target", "Cairo:30.0444,31.2357", "--mask", "0", "--buffer", "30", "--runs",
+           "single", "--flybys", "--json", "-q", "-o", out});
+  const nlohmann::json j = nlohmann::json::parse(slurp(out));
+  ASSERT_EQ(j["runs"].size(), 1u);
+  const auto& r = j["runs"][0];
+  EXPECT_EQ(r["covered"], r["flybys"]);
+  double worst = 0.0;
+  for (const auto& f : r["flyby_list"]) {
+    std::printf("[ ogns-sim ] Cairo flyby, max elevation %.1f deg: RMSE %.2f m\n", f["max_elevation_deg"].get<double>(),
+                f["pos_rmse_m"].get<double>());
+    worst = std::max(worst, f["pos_rmse_m"].get<double>());
+  }
+  EXPECT_LE(worst, 10.0) << "worst Cairo flyby (2.09 m measured; 38.2 m before the separability check)";
+  EXPECT_LE(j["runs"][0]["flyby_list"][0]["pos_rmse_m"].get<double>(), 10.0);
+}
+
 TEST(OgnsSim, OperatorErrors) {
   EXPECT_THROW(runOgns({"ogns-sim", "--truth", "x.sp3", "--target", "A:1,2", "-q"}), Error);  // no --obs
   EXPECT_THROW(runOgns({"ogns-sim", "--obs", "x.o", "--truth", "x.sp3", "--target", "A:1,2", "--runs", "some", "-q"}),
