@@ -251,6 +251,27 @@ TEST_F(OdRunPipeline, MetricsAgainstTheTruth) {
   EXPECT_GT(sgp4["metrics"]["truth_pos_rmse_m"].get<double>(), 1.0);  // SGP4 is not the truth
 }
 
+// SPS states carry the fix's 3-D protection level (issue 19 item 4;
+// core/gnss/raim.h raimProtection, storage migration 12); RDEKF states none.
+TEST_F(OdRunPipeline, SpsStatesHaveProtectionLevels) {
+  const std::string base = "/v1/od-runs/" + std::to_string(g->sps_run) + "/states";
+  const Json j = js(call("GET", base, nullptr, {{"start", gpst(1, 0)}, {"end", gpst(1, 10)}}));
+  ASSERT_GT(j["count"].get<int>(), 0);
+  int with_pl = 0;
+  for (const Json& s : j["items"]) {
+    if (s["protection_level_m"].is_null()) continue;
+    ++with_pl;
+    EXPECT_GT(s["protection_level_m"].get<double>(), 1.0);  // metres, above the fix's own noise
+  }
+  EXPECT_GE(with_pl, j["count"].get<int>() - 2);
+  const Response csv = call("GET", base, nullptr, {{"format", "csv"}});
+  EXPECT_NE(csv.body.find(",satellites_used,protection_level_m\n"), std::string::npos);
+  const Json rd = js(call("GET", "/v1/od-runs/" + std::to_string(g->rdekf_run) + "/states", nullptr,
+                          {{"start", gpst(1, 0)}, {"end", gpst(1, 1)}}));
+  ASSERT_GT(rd["count"].get<int>(), 0);
+  EXPECT_TRUE(rd["items"][0]["protection_level_m"].is_null());
+}
+
 TEST_F(OdRunPipeline, StatesAsJsonCsvAndOem) {
   const std::string base = "/v1/od-runs/" + std::to_string(g->rdekf_run) + "/states";
   const Json j = js(call("GET", base, nullptr, {{"start", gpst(1, 0)}, {"end", gpst(1, 10)}}));
