@@ -5,7 +5,7 @@ project(ogns VERSION 0.1.0 LANGUAGES C CXX)
 # One library target per layer (see ../shared/docs/architecture.md):
 #   ogns_core    Eigen, ERFA, GeographicLib only  (pure algorithms)
 #   ogns_ingest  + zlib                           (file formats -> core types)
-#   ogns_storage + SQLite                         (system of record)
+#   ogns_storage + SQLite / libpq                 (system of record)
 #   ogns_api     + nlohmann-json                  (pure HTTP handlers)
 #   ogns         + Boost.Asio/Beast, spdlog, CLI11 (the binary, in server/)
 # Sources are globbed per directory so that adding a file never needs a
@@ -31,6 +31,8 @@ pkg_check_modules(ERFA REQUIRED IMPORTED_TARGET erfa)
 find_package(GeographicLib REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(SQLite3 REQUIRED)
+# libpq: the PostgreSQL backend of storage/ (issue 18, storage/postgres_backend.cpp).
+pkg_check_modules(LIBPQ REQUIRED IMPORTED_TARGET libpq)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(spdlog REQUIRED)

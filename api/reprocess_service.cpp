@@ -196,7 +196,7 @@ Json missingInputs(storage::Database& db, const ReprocessRequest& r, const std::
   {
     // GPS time 0 = MJD 44244 (1980-01-06); a day's resolution is all EOP rows have.
     const double m0 = std::floor(44244.0 + t0 / 86400.0), m1 = std::floor(44244.0 + t1 / 86400.0);
-    storage::Statement q = db.prepare("SELECT coalesce(min(mjd_utc) <= ?1 AND max(mjd_utc) >= ?2, 0) FROM eop_rows");
+    storage::Statement q = db.prepare("SELECT CASE WHEN min(mjd_utc) <= ?1 AND max(mjd_utc) >= ?2 THEN 1 ELSE 0 END FROM eop_rows");
     q.bind(1, m0).bind(2, m1);
     q.step();
     if (q.int64(0) == 0) {

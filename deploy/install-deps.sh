@@ -19,6 +19,8 @@ pkgs=(
   libexpat1-dev
   # storage
   libsqlite3-dev sqlite3
+  # storage: the PostgreSQL backend (libpq), and the server + pg_dump for its tests and `ogns db backup` (issue 18)
+  libpq-dev postgresql postgresql-client
   # server / api
   libboost-dev nlohmann-json3-dev libspdlog-dev libfmt-dev libcli11-dev libssl-dev
   # server: HTTP(S) client of scheduled sources (issue 20)

@@ -24,7 +24,7 @@ void setupDb(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("db", "Database administration: migrate, check, backup.\n"
                                            "Example: ogns db backup /backups/ogns-$(date +%F).db");
   cmd->require_subcommand(1);
-  cmd->add_option("--db", f->db, "SQLite database file")->capture_default_str();
+  cmd->add_option("--db", f->db, "SQLite database file or postgresql:// URL; env OGNS_DB")->envname("OGNS_DB")->capture_default_str();
 
   cmd->add_subcommand("migrate", "Create the database if missing and apply pending schema migrations")->callback([f] {
     storage::OpenOptions o;
@@ -48,7 +48,7 @@ void setupDb(CLI::App& app) {
                                   {"latest_schema_version", r.latest_schema_version}, {"problems", r.problems}}.dump(2)
                 << "\n";
     } else {
-      std::cout << f->db << ": schema " << r.schema_version << "/" << r.latest_schema_version << ", "
+      std::cout << db.path() << ": schema " << r.schema_version << "/" << r.latest_schema_version << ", "
                 << (r.ok() ? "ok" : std::to_string(r.problems.size()) + " problem(s)") << "\n";
       for (const auto& p : r.problems) std::cout << "  - " << p << "\n";
     }

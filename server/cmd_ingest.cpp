@@ -93,7 +93,7 @@ void setupIngest(CLI::App& app) {
       "satellites (\"GRACE A\" = \"GRACE-A\"), or pass --satellite.\n"
       "Example: ogns ingest --db var/ogns.db --satellite GRACE-A graa0800.07o.gz brdc0800.07n.gz");
   cmd->add_option("files", f->files, "Files to ingest (plain or gzip)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--db", f->db, "SQLite database file; created and migrated when missing")->capture_default_str();
+  cmd->add_option("--db", f->db, "SQLite database file (created and migrated when missing) or postgresql:// URL; env OGNS_DB")->envname("OGNS_DB")->capture_default_str();
   cmd->add_option("--satellite", f->satellite,
                   "Satellite (registered name or NORAD id) that observation / truth files belong to");
   cmd->add_flag("--json", f->json, "JSON output: one object per file with outcome, file record and counts");

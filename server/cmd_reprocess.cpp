@@ -169,7 +169,7 @@ void setupReprocess(CLI::App& app) {
       "API shows (GET /v1/jobs, GET /v1/reprocessing). Exit status 1 if any satellite failed.\n"
       "Examples: ogns reprocess --since yesterday              (what deploy/ogns-reprocess.timer runs)\n"
       "          ogns reprocess --since 2007-03-21T00:00:00Z --until 2007-03-22T00:00:00Z --satellite GRACE-A");
-  cmd->add_option("--db", f->db, "SQLite database file (must exist); env OGNS_DB")->envname("OGNS_DB")->capture_default_str();
+  cmd->add_option("--db", f->db, "SQLite database file (must exist) or postgresql:// URL; env OGNS_DB")->envname("OGNS_DB")->capture_default_str();
   cmd->add_option("--since", f->since, "Window start: yesterday (the previous UTC day) | today | ISO 8601 UTC")
       ->capture_default_str();
   cmd->add_option("--until", f->until, "Window end (ISO 8601 UTC); default: end of that day / now");

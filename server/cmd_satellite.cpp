@@ -41,7 +41,7 @@ void setupSatellite(CLI::App& app) {
                                                   "Example: ogns satellite add --name GRACE-A --norad 27391");
   cmd->require_subcommand(1);
   cmd->fallthrough();  // --db may follow the action: `ogns satellite add --db F ...`
-  cmd->add_option("--db", f->db, "SQLite database file")->capture_default_str();
+  cmd->add_option("--db", f->db, "SQLite database file or postgresql:// URL; env OGNS_DB")->envname("OGNS_DB")->capture_default_str();
 
   CLI::App* add = cmd->add_subcommand("add", "Register a satellite; prints its record");
   add->add_option("--name", f->name, "Name (unique; observation files are matched to it, e.g. RINEX MARKER NAME)")

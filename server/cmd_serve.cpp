@@ -82,8 +82,7 @@ void runServe(const ServeFlags& f, const CLI::App& cmd) {
   if (f.demo) {
     // The demo scenario (server/demo_scenario.h) beside the database.
     const std::filesystem::path dir =
-        (c.db_path == ":memory:" ? std::filesystem::temp_directory_path() : std::filesystem::path(c.db_path).parent_path()) /
-        "demo";
+        databaseSideDir(c.db_path) / "demo";
     demo = loadDemoScenario(service.context(), dir);
     if (!demo.loaded) {
       spdlog::info("demo not loaded: {}; the demo operator token (if this database holds the demo) is in {}",
@@ -93,7 +92,7 @@ void runServe(const ServeFlags& f, const CLI::App& cmd) {
   // Automatic ingest (issue 20). Refused here, before anything listens:
   // an inbox missing or unreadable, a credential file or variable absent.
   const std::string spool = !c.spool_dir.empty() ? c.spool_dir
-                            : (std::filesystem::path(c.db_path == ":memory:" ? "var/x" : c.db_path).parent_path() / "spool").string();
+                            : ((c.db_path == ":memory:" ? std::filesystem::path("var") : databaseSideDir(c.db_path)) / "spool").string();
   SourceRunner sources(c.sources, spool);  // outlives the workers that run its jobs
   sources.registerJob(registry);
   service.context().sources = c.sources;
@@ -146,7 +145,7 @@ void setupServe(CLI::App& app) {
   cmd->add_option("--config", f->config_file, "JSON configuration file (see deploy/ogns.example.jsonc)");
   cmd->add_option("--listen", f->listen, "Address to listen on [127.0.0.1]");
   cmd->add_option("--port", f->port, "TCP port, 0 = any free port [8080]");
-  cmd->add_option("--db", f->db, "SQLite database file; created and migrated when missing [var/ogns.db]");
+  cmd->add_option("--db", f->db, "SQLite database file (created and migrated when missing) or postgresql:// URL [var/ogns.db]; env OGNS_DB");
   cmd->add_option("--threads", f->threads, "HTTP I/O threads sharing one io_context [2]")->check(CLI::Range(1, 256));
   cmd->add_option("--workers", f->workers, "Job worker threads (OD runs, reprocessing) [1]")->check(CLI::Range(0, 64));
   cmd->add_flag("--demo", f->demo,

@@ -17,6 +17,7 @@
 #include "api/source_config.h"
 #include "core/error.h"
 #include "server/command_registry.h"
+#include "server/database_path.h"
 #include "server/server_config.h"
 #include "server/source_runner.h"
 #include "storage/database.h"
@@ -45,7 +46,10 @@ ServerConfig loadConfig(const SourcesFlags& f) {
 
 std::string spoolDir(const ServerConfig& c) {
   if (!c.spool_dir.empty()) return c.spool_dir;
-  return (std::filesystem::path(c.db_path).parent_path() / "spool").string();
+  const std::filesystem::path side = storage::Database::isPostgresUrl(c.db_path)
+                                         ? databaseSideDir(c.db_path)
+                                         : std::filesystem::path(c.db_path).parent_path();
+  return (side / "spool").string();
 }
 
 double unixNow() { return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count(); }

@@ -38,7 +38,7 @@ void setupStation(CLI::App& app) {
                                                 "Example: ogns station add --name Halifax-GS --lat 44.65 --lon -63.57 --mask 10");
   cmd->require_subcommand(1);
   cmd->fallthrough();
-  cmd->add_option("--db", f->db, "SQLite database file")->capture_default_str();
+  cmd->add_option("--db", f->db, "SQLite database file or postgresql:// URL; env OGNS_DB")->envname("OGNS_DB")->capture_default_str();
 
   CLI::App* add = cmd->add_subcommand("add", "Create a ground station");
   add->add_option("--name", f->name, "Name (unique)")

@@ -87,7 +87,7 @@ void setupTarget(CLI::App& app) {
                                                "Example: ogns target add --name Berlin --lat 52.52 --lon 13.405");
   cmd->require_subcommand(1);
   cmd->fallthrough();  // --db may follow the action: `ogns target add --db F ...`
-  cmd->add_option("--db", f->db, "SQLite database file")->capture_default_str();
+  cmd->add_option("--db", f->db, "SQLite database file or postgresql:// URL; env OGNS_DB")->envname("OGNS_DB")->capture_default_str();
 
   CLI::App* add = cmd->add_subcommand("add", "Create a target");
   add->add_option("--name", f->name, "Name (unique, no comma)")

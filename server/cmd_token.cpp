@@ -28,7 +28,7 @@ void setupToken(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("token", "Create, list and revoke API tokens (stored hashed).\n"
                                               "Example: ogns token create --role operator --name ops-console");
   cmd->require_subcommand(1);
-  cmd->add_option("--db", f->db, "SQLite database file")->capture_default_str();
+  cmd->add_option("--db", f->db, "SQLite database file or postgresql:// URL; env OGNS_DB")->envname("OGNS_DB")->capture_default_str();
 
   CLI::App* create = cmd->add_subcommand("create", "Create a token; its secret is printed once");
   create->add_option("--role", f->role, "viewer (read) | operator (plan, approve, upload) | admin (tokens, config)")

@@ -9,10 +9,16 @@ namespace ogns::server {
 
 void ensureDatabaseDir(const std::string& path) {
   const std::filesystem::path p(path);
-  if (path == ":memory:" || !p.has_parent_path()) return;
+  if (path == ":memory:" || storage::Database::isPostgresUrl(path) || !p.has_parent_path()) return;
   std::error_code ec;
   std::filesystem::create_directories(p.parent_path(), ec);
   if (ec) throw Error(ErrorCode::kIo, "cannot create directory '" + p.parent_path().string() + "': " + ec.message());
+}
+
+std::filesystem::path databaseSideDir(const std::string& path) {
+  if (path == ":memory:") return std::filesystem::temp_directory_path();
+  if (storage::Database::isPostgresUrl(path)) return "var";
+  return std::filesystem::path(path).parent_path();
 }
 
 storage::Database openDatabase(const std::string& path) {

@@ -59,7 +59,7 @@ std::int64_t AttitudeRunStore::save(const NewAttitudeRun& run, const std::vector
     q.bind(13, run.max_error_deg).bind(14, run.compared_samples).bind(15, run.created_by);
     q.step();
     const std::int64_t id = q.int64(0);
-    Statement in = db_.prepare("INSERT OR IGNORE INTO attitude_run_inputs(run_id, file_id, role) VALUES (?, ?, ?)");
+    Statement in = db_.prepare("INSERT INTO attitude_run_inputs(run_id, file_id, role) VALUES (?, ?, ?) ON CONFLICT DO NOTHING");
     for (const AttitudeRunInput& i : run.inputs) {
       in.reset();
       in.bind(1, id).bind(2, i.file_id).bind(3, i.role);

@@ -1,246 +1,60 @@
 #include "storage/database.h"
 
+#include <chrono>
 #include <string>
+#include <thread>
 
 #include "core/error.h"
 #include "storage/migrations.h"
 
 namespace ogns::storage {
 
-std::string sqliteCodeName(int rc) {
-  switch (rc) {
-    case SQLITE_IOERR_READ: return "SQLITE_IOERR_READ";
-    case SQLITE_IOERR_SHORT_READ: return "SQLITE_IOERR_SHORT_READ";
-    case SQLITE_IOERR_WRITE: return "SQLITE_IOERR_WRITE";
-    case SQLITE_IOERR_FSYNC: return "SQLITE_IOERR_FSYNC";
-    case SQLITE_IOERR_TRUNCATE: return "SQLITE_IOERR_TRUNCATE";
-    case SQLITE_IOERR_FSTAT: return "SQLITE_IOERR_FSTAT";
-    case SQLITE_IOERR_NOMEM: return "SQLITE_IOERR_NOMEM";
-    case SQLITE_BUSY_SNAPSHOT: return "SQLITE_BUSY_SNAPSHOT";
-    case SQLITE_READONLY_DBMOVED: return "SQLITE_READONLY_DBMOVED";
-    default: break;
-  }
-  switch (rc & 0xFF) {
-    case SQLITE_OK: return "SQLITE_OK";
-    case SQLITE_ERROR: return "SQLITE_ERROR";
-    case SQLITE_INTERNAL: return "SQLITE_INTERNAL";
-    case SQLITE_PERM: return "SQLITE_PERM";
-    case SQLITE_ABORT: return "SQLITE_ABORT";
-    case SQLITE_BUSY: return "SQLITE_BUSY";
-    case SQLITE_LOCKED: return "SQLITE_LOCKED";
-    case SQLITE_NOMEM: return "SQLITE_NOMEM";
-    case SQLITE_READONLY: return "SQLITE_READONLY";
-    case SQLITE_INTERRUPT: return "SQLITE_INTERRUPT";
-    case SQLITE_IOERR: return "SQLITE_IOERR";
-    case SQLITE_CORRUPT: return "SQLITE_CORRUPT";
-    case SQLITE_FULL: return "SQLITE_FULL";
-    case SQLITE_CANTOPEN: return "SQLITE_CANTOPEN";
-    case SQLITE_PROTOCOL: return "SQLITE_PROTOCOL";
-    case SQLITE_SCHEMA: return "SQLITE_SCHEMA";
-    case SQLITE_TOOBIG: return "SQLITE_TOOBIG";
-    case SQLITE_CONSTRAINT: return "SQLITE_CONSTRAINT";
-    case SQLITE_MISMATCH: return "SQLITE_MISMATCH";
-    case SQLITE_MISUSE: return "SQLITE_MISUSE";
-    case SQLITE_NOTADB: return "SQLITE_NOTADB";
-    default: return "SQLITE_" + std::to_string(rc);
-  }
+bool Database::isPostgresUrl(std::string_view path) {
+  return path.starts_with("postgresql://") || path.starts_with("postgres://");
 }
 
-void throwSqlite(sqlite3* db, int rc, const std::string& what) {
-  const int ext = db ? sqlite3_extended_errcode(db) : rc;
-  const std::string detail = db ? sqlite3_errmsg(db) : sqlite3_errstr(rc);
-  const char* file = db ? sqlite3_db_filename(db, "main") : nullptr;
-  const std::string where = file && *file ? std::string(file) : std::string("the database");
-  // Nothing of the failed statement is committed: inside a transaction the
-  // caller's Database::transaction rolls back; SQLite itself rolls back on
-  // FULL/IOERR/NOMEM when it has to.
-  constexpr const char* kIntact = "nothing of this operation was committed; the database keeps its last committed state";
-  std::string msg;
-  switch (ext & 0xFF) {
-    case SQLITE_FULL:
-      msg = "disk full while " + what + ": " + where +
-            " cannot grow (free space on its file system or raise the quota, then retry); " + kIntact;
-      break;
-    case SQLITE_IOERR:
-      msg = "I/O error (" + sqliteCodeName(ext) + ") while " + what + " on " + where +
-            ": the operating system failed a read, write or fsync (check the disk and the kernel log, then retry); " +
-            kIntact;
-      break;
-    case SQLITE_BUSY:
-    case SQLITE_LOCKED:
-      msg = "database busy: another connection held the lock on " + where +
-            " longer than the busy timeout (another 'ogns ingest', 'ogns serve' or sqlite3 shell on the same file?); "
-            "retry when it has finished; " + kIntact;
-      break;
-    case SQLITE_READONLY:
-      msg = "database is read-only while " + what + ": cannot write to " + where +
-            " (check the permissions of the file, its -wal/-shm files and their directory); " + kIntact;
-      break;
-    case SQLITE_CORRUPT:
-    case SQLITE_NOTADB:
-      msg = "database file is damaged (" + detail + "): run 'ogns db check' and restore the latest 'ogns db backup'";
-      break;
-    case SQLITE_NOMEM:
-      msg = "out of memory in SQLite while " + what + "; " + kIntact;
-      break;
-    default:
-      msg = what + ": " + detail;
-      break;
-  }
-  ErrorContext ctx;
-  ctx.field = "sqlite";
-  ctx.got = sqliteCodeName(ext) + " (" + std::to_string(ext) + "): " + detail;
-  throw Error(ErrorCode::kDatabase, msg, ctx);
-}
-
-// --- Statement ---------------------------------------------------------------
-Statement::Statement(sqlite3* db, std::string_view sql) : db_(db) {
-  const int rc = sqlite3_prepare_v3(db, sql.data(), static_cast<int>(sql.size()), 0, &stmt_, nullptr);  // sql-constant: prepare()
-  if (rc != SQLITE_OK) throwSqlite(db, rc, "prepare failed for '" + std::string(sql.substr(0, 80)) + "'");
-}
-
-Statement::~Statement() {
-  if (stmt_) sqlite3_finalize(stmt_);
-}
-
-Statement& Statement::operator=(Statement&& o) noexcept {
-  if (this != &o) {
-    if (stmt_) sqlite3_finalize(stmt_);
-    db_ = o.db_;
-    stmt_ = std::exchange(o.stmt_, nullptr);
-  }
-  return *this;
-}
-
-void Statement::check(int rc, const char* what) const {
-  if (rc != SQLITE_OK) throwSqlite(db_, rc, what);
-}
-
-Statement& Statement::bind(int idx, std::int64_t v) {
-  check(sqlite3_bind_int64(stmt_, idx, v), "bind int");
-  return *this;
-}
-Statement& Statement::bind(int idx, double v) {
-  check(sqlite3_bind_double(stmt_, idx, v), "bind double");
-  return *this;
-}
-Statement& Statement::bind(int idx, std::string_view v) {
-  check(sqlite3_bind_text64(stmt_, idx, v.data(), v.size(), SQLITE_TRANSIENT, SQLITE_UTF8), "bind text");
-  return *this;
-}
-Statement& Statement::bindBlob(int idx, const void* data, std::size_t size) {
-  check(sqlite3_bind_blob64(stmt_, idx, data, size, SQLITE_TRANSIENT), "bind blob");
-  return *this;
-}
-Statement& Statement::bindNull(int idx) {
-  check(sqlite3_bind_null(stmt_, idx), "bind null");
-  return *this;
-}
-
-bool Statement::step() {
-  const int rc = sqlite3_step(stmt_);
-  if (rc == SQLITE_ROW) return true;
-  if (rc == SQLITE_DONE) return false;
-  const char* sql = sqlite3_sql(stmt_);
-  throwSqlite(db_, rc, "running '" + std::string(sql ? sql : "").substr(0, 60) + "'");
-}
-
-void Statement::run() {
-  while (step()) {
-  }
-}
-
-void Statement::reset() {
-  sqlite3_reset(stmt_);
-  sqlite3_clear_bindings(stmt_);
-}
-
-bool Statement::isNull(int col) const { return sqlite3_column_type(stmt_, col) == SQLITE_NULL; }
-std::int64_t Statement::int64(int col) const { return sqlite3_column_int64(stmt_, col); }
-double Statement::real(int col) const { return sqlite3_column_double(stmt_, col); }
-std::string Statement::text(int col) const {
-  const auto* p = sqlite3_column_text(stmt_, col);
-  return p ? std::string(reinterpret_cast<const char*>(p), static_cast<std::size_t>(sqlite3_column_bytes(stmt_, col)))
-           : std::string();
-}
-std::vector<unsigned char> Statement::blob(int col) const {
-  const auto* p = static_cast<const unsigned char*>(sqlite3_column_blob(stmt_, col));
-  const auto n = static_cast<std::size_t>(sqlite3_column_bytes(stmt_, col));
-  return p ? std::vector<unsigned char>(p, p + n) : std::vector<unsigned char>();
-}
-std::optional<std::int64_t> Statement::optInt64(int col) const {
-  if (isNull(col)) return std::nullopt;
-  return int64(col);
-}
-std::optional<double> Statement::optReal(int col) const {
-  if (isNull(col)) return std::nullopt;
-  return real(col);
-}
-std::optional<std::string> Statement::optText(int col) const {
-  if (isNull(col)) return std::nullopt;
-  return text(col);
-}
-
-// --- Database ----------------------------------------------------------------
 Database Database::open(const std::string& path, const OpenOptions& options) {
-  sqlite3* db = nullptr;
-  int flags = options.read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE;
-  if (options.create && !options.read_only) flags |= SQLITE_OPEN_CREATE;
-  flags |= SQLITE_OPEN_NOMUTEX | SQLITE_OPEN_EXRESCODE;
-  const int rc = sqlite3_open_v2(path.c_str(), &db, flags, options.vfs.empty() ? nullptr : options.vfs.c_str());
-  if (rc != SQLITE_OK) {
-    std::string msg = db ? sqlite3_errmsg(db) : sqlite3_errstr(rc);
-    if (db) sqlite3_close_v2(db);
-    throw Error(ErrorCode::kDatabase, "cannot open database '" + path + "': " + msg +
-                                          " (check that the directory exists and is writable)");
-  }
-  Database out(db, path);
-  sqlite3_busy_timeout(db, options.busy_timeout_ms);
-  if (!options.read_only) {
-    out.execConstant("PRAGMA journal_mode=WAL");
-    out.execConstant("PRAGMA synchronous=FULL");
-    out.execConstant("PRAGMA journal_size_limit=67108864");
-  }
-  out.execConstant("PRAGMA foreign_keys=ON");
+  const bool pg = isPostgresUrl(path);
+  Database out(pg ? openPostgresBackend(path, options) : openSqliteBackend(path, options),
+               pg ? redactPostgresUrl(path) : path);
   if (options.migrate && !options.read_only) out.migrate();
   return out;
 }
 
-Database& Database::operator=(Database&& o) noexcept {
-  if (this != &o) {
-    if (db_) sqlite3_close_v2(db_);
-    db_ = std::exchange(o.db_, nullptr);
-    path_ = std::move(o.path_);
+Database::~Database() = default;
+
+bool ConnectionBackend::waitForNotification(int timeout_ms) {
+  std::this_thread::sleep_for(std::chrono::milliseconds(timeout_ms));
+  return false;
+}
+
+void ConnectionBackend::backupTo(const std::string& path) {
+  throw Error(ErrorCode::kDatabase, "backup into " + path + ": not implemented for this backend");
+}
+
+void Database::finishTransaction(bool nested) const {
+  if (nested) execConstant("RELEASE ogns_nested");
+  else impl_->commit();
+}
+
+void Database::abortTransaction(bool nested) const noexcept {
+  if (nested) {
+    try {
+      execConstant("ROLLBACK TO ogns_nested");
+      execConstant("RELEASE ogns_nested");
+    } catch (...) {
+      // The outer transaction's own rollback undoes everything anyway.
+    }
+  } else {
+    impl_->rollback();
   }
-  return *this;
 }
 
-Database::~Database() {
-  if (db_) sqlite3_close_v2(db_);
-}
-
-void Database::execConstant(const char* sql) const {
-  char* err = nullptr;
-  const int rc = sqlite3_exec(db_, sql, nullptr, nullptr, &err);  // sql-constant: execConstant() itself
-  if (rc != SQLITE_OK) {
-    sqlite3_free(err);
-    throwSqlite(db_, rc, "'" + std::string(sql).substr(0, 60) + "'");
-  }
-}
-
-ChangeToken Database::changeToken() const {
-  ChangeToken t;
-  Statement q = prepare("PRAGMA data_version");
-  if (q.step()) t.data_version = q.int64(0);
-  t.own_changes = static_cast<std::int64_t>(sqlite3_total_changes64(db_));
-  return t;
-}
+ChangeToken Database::changeToken() const { return impl_->changeToken(); }
 
 int Database::schemaVersion() const {
-  Statement has(db_, "SELECT count(*) FROM sqlite_master WHERE type='table' AND name='schema_migrations'");
-  has.step();
-  if (has.int64(0) == 0) return 0;
-  Statement q(db_, "SELECT coalesce(max(version), 0) FROM schema_migrations");
+  if (!impl_->tableExists("schema_migrations")) return 0;
+  Statement q = prepare("SELECT coalesce(max(version), 0) FROM schema_migrations");
   q.step();
   return static_cast<int>(q.int64(0));
 }
@@ -251,9 +65,16 @@ int Database::latestSchemaVersion() {
 }
 
 int Database::migrate() {
-  execConstant(
+  impl_->lockMigrations();
+  struct Unlock {
+    ConnectionBackend& c;
+    ~Unlock() { c.unlockMigrations(); }
+  } unlock{*impl_};
+  impl_->beforeMigrate();
+  const std::string ledger = impl_->translateDdl(
       "CREATE TABLE IF NOT EXISTS schema_migrations ("
-      " version INTEGER PRIMARY KEY, name TEXT NOT NULL, applied_at TEXT NOT NULL) STRICT");
+      " version INTEGER PRIMARY KEY, name TEXT NOT NULL, applied_at TEXT NOT NULL) STRICT;");
+  execConstant(ledger.c_str());  // sql-constant: constant DDL in the backend's dialect
   const int current = schemaVersion();
   if (current > latestSchemaVersion()) {
     throw Error(ErrorCode::kDatabase,
@@ -264,7 +85,8 @@ int Database::migrate() {
   for (const Migration& m : migrations()) {
     if (m.version <= current) continue;
     transaction([&] {
-      execConstant(m.sql);  // sql-constant: the constant migrations
+      const std::string ddl = impl_->translateDdl(m.sql);
+      execConstant(ddl.c_str());  // sql-constant: the constant migrations in the backend's dialect
       prepare("INSERT INTO schema_migrations(version, name, applied_at) VALUES (?, ?, strftime('%Y-%m-%dT%H:%M:%fZ','now'))")
           .bind(1, m.version)
           .bind(2, m.name)

@@ -42,7 +42,7 @@ StoredElementSet read(const Statement& q) {
 
 bool ElementSetStore::insert(std::int64_t file_id, const sgp4::MeanElements& e, const char* syntax,
                              const std::string* line1, const std::string* line2) {
-  if (!insert_.handle()) {
+  if (!insert_.prepared()) {
     insert_ = db_.prepare(
         "INSERT INTO element_sets(file_id, norad_id, epoch_gps, epoch_jd, epoch_jd_frac, classification, "
         "international_designator, object_name, mean_motion_rev_per_day, eccentricity, inclination_deg, raan_deg, "

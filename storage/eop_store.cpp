@@ -6,7 +6,7 @@
 namespace ogns::storage {
 
 void EopStore::insert(std::int64_t file_id, const EopEntry& e, bool predicted) {
-  if (!insert_.handle()) {
+  if (!insert_.prepared()) {
     insert_ = db_.prepare(
         "INSERT INTO eop_rows(file_id, mjd_utc, ut1_minus_utc_s, xp_rad, yp_rad, lod_s, predicted) "
         "VALUES (?, ?, ?, ?, ?, ?, ?)");

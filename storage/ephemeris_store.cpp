@@ -73,7 +73,7 @@ bool EphemerisStore::insert(std::int64_t file_id, const GpsEphemeris& e) {
     throw Error(ErrorCode::kInvalidArgument, "only GPS LNAV records are stored", {.got = e.sat.toString()});
   }
   ++counts_.offered;
-  if (!insert_.handle()) {
+  if (!insert_.prepared()) {
     insert_ = db_.prepare(
         "INSERT INTO gps_ephemerides(file_id, prn, toe_gps, iode, toc_gps, valid_from_gps, valid_to_gps, af0_s, "
         "af1_sps, af2_sps2, iodc, tgd_s, ura_m, health, week, l2_codes, l2p_flag, toe_sow, sqrt_a, e, m0_rad, "
@@ -102,7 +102,7 @@ bool EphemerisStore::insert(std::int64_t file_id, const GpsEphemeris& e) {
     return true;
   }
   ++counts_.duplicates;
-  if (!held_.handle()) {
+  if (!held_.prepared()) {
     held_ = db_.prepare(
         "SELECT prn, toe_gps, iode, toc_gps, af0_s, af1_sps, af2_sps2, iodc, tgd_s, ura_m, health, week, l2_codes, "
         "l2p_flag, toe_sow, sqrt_a, e, m0_rad, delta_n_radps, omega0_rad, i0_rad, omega_rad, omega_dot_radps, "

@@ -218,8 +218,9 @@ void FileStore::readArchive(std::int64_t id, const std::function<void(const unsi
       throw Error(ErrorCode::kDatabase, "archive of file " + std::to_string(id) + " misses chunk " +
                                             std::to_string(expected_seq - 1) + " (run 'ogns db check')");
     }
-    const auto* p = static_cast<const unsigned char*>(sqlite3_column_blob(q.handle(), 1));
-    const auto n = static_cast<std::size_t>(sqlite3_column_bytes(q.handle(), 1));
+    const std::span<const unsigned char> bytes = q.blobView(1);
+    const unsigned char* p = bytes.data();
+    const std::size_t n = bytes.size();
     h.update(p, n);
     total += static_cast<std::int64_t>(n);
     sink(p, n);

@@ -9,6 +9,20 @@ constexpr const char* kCols =
     "id, kind, status, params, progress, message, result, cancel_requested, attempts, created_by, created_at, "
     "started_at, finished_at";
 
+// PostgreSQL (issue 18): any number of processes on any machines run jobs.
+// Claiming takes the oldest queued job with FOR UPDATE SKIP LOCKED (claims
+// never wait on each other) and, in the same statement, the job's lease: a
+// session-level advisory lock (key 1869049716 = 'ognt', the job id) held by
+// the claiming connection until finish() releases it. A worker that dies
+// loses its connection and with it the lease, so "running with no lease
+// holder" means "its worker died" (pg_locks), whatever the machine; the
+// connection is the heartbeat (a dead peer is noticed by the server when its
+// socket closes, or by TCP keepalive across a network). recoverAfterRestart
+// then re-queues exactly those jobs and never one that a live process runs.
+constexpr const char* kNoLiveLease =
+    " AND NOT EXISTS (SELECT 1 FROM pg_locks l WHERE l.locktype = 'advisory' AND l.classid = 1869049716 "
+    "AND l.objid = jobs.id AND l.objsubid = 2 AND l.granted)";
+
 JobRecord read(const Statement& q) {
   JobRecord j;
   j.id = q.int64(0);
@@ -83,17 +97,30 @@ Page<JobRecord> JobStore::list(const PageRequest& page, std::optional<JobStatus>
 }
 
 std::optional<JobRecord> JobStore::claimNext() {
-  Statement q = db_.prepare(std::string(
-      "UPDATE jobs SET status = 'running', attempts = attempts + 1, started_at = strftime('%Y-%m-%dT%H:%M:%fZ','now') "
-      "WHERE id = (SELECT id FROM jobs WHERE status = 'queued' ORDER BY id LIMIT 1) RETURNING ") + kCols);
+  Statement q = db_.backend() == Backend::kPostgres
+                    ? db_.prepare(std::string(
+                          "UPDATE jobs SET status = 'running', attempts = attempts + 1, "
+                          "started_at = strftime('%Y-%m-%dT%H:%M:%fZ','now') WHERE id = "
+                          "(SELECT id FROM jobs WHERE status = 'queued' ORDER BY id LIMIT 1 FOR UPDATE SKIP LOCKED) "
+                          "RETURNING ") + kCols + ", pg_advisory_lock(1869049716, CAST(id AS INTEGER)) IS NULL")
+                    : db_.prepare(std::string(
+                          "UPDATE jobs SET status = 'running', attempts = attempts + 1, "
+                          "started_at = strftime('%Y-%m-%dT%H:%M:%fZ','now') "
+                          "WHERE id = (SELECT id FROM jobs WHERE status = 'queued' ORDER BY id LIMIT 1) RETURNING ") + kCols);
   if (!q.step()) return std::nullopt;
   return read(q);
 }
 
 std::optional<JobRecord> JobStore::claim(std::int64_t id) {
-  Statement q = db_.prepare(std::string(
-      "UPDATE jobs SET status = 'running', attempts = attempts + 1, started_at = strftime('%Y-%m-%dT%H:%M:%fZ','now') "
-      "WHERE id = ? AND status = 'queued' RETURNING ") + kCols);
+  Statement q = db_.backend() == Backend::kPostgres
+                    ? db_.prepare(std::string(
+                          "UPDATE jobs SET status = 'running', attempts = attempts + 1, "
+                          "started_at = strftime('%Y-%m-%dT%H:%M:%fZ','now') WHERE id = ? AND status = 'queued' "
+                          "RETURNING ") + kCols + ", pg_advisory_lock(1869049716, CAST(id AS INTEGER)) IS NULL")
+                    : db_.prepare(std::string(
+                          "UPDATE jobs SET status = 'running', attempts = attempts + 1, "
+                          "started_at = strftime('%Y-%m-%dT%H:%M:%fZ','now') WHERE id = ? AND status = 'queued' "
+                          "RETURNING ") + kCols);
   q.bind(1, id);
   if (!q.step()) return std::nullopt;
   return read(q);
@@ -125,6 +152,11 @@ void JobStore::finish(std::int64_t id, JobStatus final_status, const std::string
       .bind(4, jobStatusName(final_status))
       .bind(5, id)
       .run();
+  if (db_.backend() == Backend::kPostgres && final_status != JobStatus::kQueued && final_status != JobStatus::kRunning) {
+    // The lease ends with the job (false, harmlessly, when this connection did not hold it).
+    Statement unlock = db_.prepare("SELECT pg_advisory_unlock(1869049716, CAST(? AS INTEGER))");
+    unlock.bind(1, id).step();
+  }
 }
 
 JobRecord JobStore::requestCancel(std::int64_t id) {
@@ -152,15 +184,16 @@ bool JobStore::cancelRequested(std::int64_t id) const {
 RecoveryReport JobStore::recoverAfterRestart(int max_attempts) {
   return db_.transaction([&] {
     RecoveryReport r;
-    Statement requeue = db_.prepare(
+    const bool pg = db_.backend() == Backend::kPostgres;
+    Statement requeue = db_.prepare(std::string(
         "UPDATE jobs SET status = 'queued', message = 'interrupted by a restart; re-queued' "
-        "WHERE status IN ('running', 'interrupted') AND cancel_requested = 0 AND attempts < ?");
+        "WHERE status IN ('running', 'interrupted') AND cancel_requested = 0 AND attempts < ?") + (pg ? kNoLiveLease : ""));
     requeue.bind(1, max_attempts).run();
     r.requeued = db_.changes();
-    Statement fail = db_.prepare(
+    Statement fail = db_.prepare(std::string(
         "UPDATE jobs SET status = 'failed', finished_at = strftime('%Y-%m-%dT%H:%M:%fZ','now'), "
         "message = 'interrupted by a restart ' || attempts || ' times (or while cancelling); not retried' "
-        "WHERE status IN ('running', 'interrupted')");
+        "WHERE status IN ('running', 'interrupted')") + (pg ? kNoLiveLease : ""));
     fail.run();
     r.failed = db_.changes();
     return r;

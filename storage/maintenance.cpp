@@ -11,6 +11,10 @@ void backupDatabase(Database& db, const std::string& path) {
   if (std::filesystem::exists(path)) {
     throw Error(ErrorCode::kConflict, "backup target exists; choose a new file name", {.file = path});
   }
+  if (db.backend() == Backend::kPostgres) {
+    db.backendConnection().backupTo(path);
+    return;
+  }
   sqlite3* dest = nullptr;
   int rc = sqlite3_open_v2(path.c_str(), &dest, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
   if (rc != SQLITE_OK) {
@@ -46,14 +50,18 @@ CheckReport checkDatabase(Database& db) {
     r.problems.push_back("schema version " + std::to_string(r.schema_version) + ", this build expects " +
                          std::to_string(r.latest_schema_version) + " (run 'ogns db migrate')");
   }
-  {
+  // PostgreSQL has no PRAGMA integrity_check / foreign_key_check: it
+  // enforces every foreign key on every statement (none can be violated),
+  // and page damage is the server's to detect (initdb --data-checksums,
+  // pg_amcheck); the ogns invariants below run on both backends.
+  if (db.backend() == Backend::kSqlite) {
     Statement q = db.prepare("PRAGMA integrity_check");
     while (q.step()) {
       const std::string line = q.text(0);
       if (line != "ok") r.problems.push_back("integrity_check: " + line);
     }
   }
-  {
+  if (db.backend() == Backend::kSqlite) {
     Statement q = db.prepare("PRAGMA foreign_key_check");
     while (q.step()) {
       r.problems.push_back("foreign key violation in table " + q.text(0) + " rowid " + std::to_string(q.int64(1)) +
@@ -79,7 +87,7 @@ CheckReport checkDatabase(Database& db) {
           "(SELECT coalesce(sum(length(data)), 0) FROM file_archive_chunks c WHERE c.file_id = f.id)",
        "ingested files whose archive size differs from the stored chunks"},
       {3, "SELECT count(*) FROM (SELECT file_id FROM file_archive_chunks GROUP BY file_id "
-          "HAVING count(*) != max(seq) + 1 OR min(seq) != 0)",
+          "HAVING count(*) != max(seq) + 1 OR min(seq) != 0) a",
        "archives with missing chunks"},
       {3, "SELECT count(*) FROM input_files WHERE status = 'failed' AND (archive_sha256 IS NOT NULL OR "
           "EXISTS (SELECT 1 FROM file_archive_chunks c WHERE c.file_id = input_files.id) OR "

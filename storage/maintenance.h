@@ -9,8 +9,10 @@
 namespace ogns::storage {
 
 // Copies the live database to `path` with SQLite's online backup API
-// (consistent snapshot while the daemon keeps running). Refuses to
-// overwrite an existing file. Throws Error(kIo/kDatabase).
+// (consistent snapshot while the daemon keeps running); on PostgreSQL runs
+// pg_dump --format=custom (a consistent snapshot too; restore with
+// pg_restore). Refuses to overwrite an existing file. Throws
+// Error(kIo/kDatabase).
 void backupDatabase(Database& db, const std::string& path);
 
 struct CheckReport {

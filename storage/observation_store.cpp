@@ -39,7 +39,7 @@ bool ObservationStore::insertEpoch(std::int64_t satellite_id, std::int64_t file_
     throw Error(ErrorCode::kInvalidArgument, "only epochs with observations (flags 0/1) are stored",
                 {.field = "flag", .got = std::to_string(ep.flag)});
   }
-  if (!insert_.handle()) {
+  if (!insert_.prepared()) {
     insert_ = db_.prepare(
         "INSERT INTO obs_epochs(satellite_id, file_id, type_set_id, t_gps, flag, rcv_clock_offset_s, satellites, data) "
         "VALUES (?, ?, ?, ?, ?, ?, ?, ?) ON CONFLICT(satellite_id, t_gps) DO NOTHING");
@@ -97,8 +97,9 @@ void ObservationStore::forEachEpoch(
     const std::int64_t set_id = q.int64(1);
     auto it = sets.find(set_id);
     if (it == sets.end()) it = sets.emplace(set_id, typeSet(set_id)).first;
-    const auto* p = static_cast<const unsigned char*>(sqlite3_column_blob(q.handle(), 4));
-    const auto n = static_cast<std::size_t>(sqlite3_column_bytes(q.handle(), 4));
+    const std::span<const unsigned char> bytes = q.blobView(4);
+    const unsigned char* p = bytes.data();
+    const std::size_t n = bytes.size();
     unpackObservationEpoch(p, n, ep);
     ep.flag = static_cast<int>(q.int64(2));
     ep.rcv_clock_offset_s = q.optReal(3);

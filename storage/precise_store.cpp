@@ -43,7 +43,7 @@ const char* clockSourceName(ClockSource s) { return s == ClockSource::kSp3 ? "sp
 PreciseEphemeris PreciseWindow::ephemeris() const { return PreciseEphemeris(orbit, sp3_clock, clock_file); }
 
 bool PreciseStore::insertOrbit(std::int64_t file_id, const SatelliteId& sat, const TimedStateItrf& s) {
-  if (!orbit_.handle()) {
+  if (!orbit_.prepared()) {
     orbit_ = db_.prepare(
         "INSERT INTO precise_orbit_samples(file_id, sat, t_gps, x_m, y_m, z_m, vx_mps, vy_mps, vz_mps) "
         "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?) ON CONFLICT(sat, t_gps) DO NOTHING");
@@ -57,7 +57,7 @@ bool PreciseStore::insertOrbit(std::int64_t file_id, const SatelliteId& sat, con
 
 bool PreciseStore::insertClock(std::int64_t file_id, ClockSource source, const SatelliteId& sat,
                                const ClockSample& c) {
-  if (!clock_.handle()) {
+  if (!clock_.prepared()) {
     clock_ = db_.prepare(
         "INSERT INTO precise_clock_samples(file_id, source, sat, t_gps, bias_s, drift_sps) VALUES (?, ?, ?, ?, ?, ?) "
         "ON CONFLICT(source, sat, t_gps) DO NOTHING");
@@ -155,7 +155,7 @@ std::int64_t PreciseStore::clockCount(ClockSource source) const {
 
 // --- TruthStore ----------------------------------------------------------------
 bool TruthStore::insert(std::int64_t satellite_id, std::int64_t file_id, const TimedStateItrf& s) {
-  if (!insert_.handle()) {
+  if (!insert_.prepared()) {
     insert_ = db_.prepare(
         "INSERT INTO truth_states(satellite_id, file_id, t_gps, x_m, y_m, z_m, vx_mps, vy_mps, vz_mps) "
         "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?) ON CONFLICT(satellite_id, t_gps) DO NOTHING");

@@ -57,7 +57,7 @@ std::optional<FetchOutcome> parseFetchOutcome(const std::string& s) {
 std::int64_t SourceFetchStore::add(const SourceFetchRecord& r) {
   Statement q = db_.prepare(
       "INSERT INTO source_fetches(source, url, started_at, finished_at, attempts, http_status, bytes, sha256, outcome, "
-      "error, etag, last_modified, file_id) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      "error, etag, last_modified, file_id) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) RETURNING id");
   q.bind(1, r.source).bind(2, r.url).bind(3, r.started_at).bind(4, r.finished_at).bind(5, r.attempts);
   if (r.http_status) q.bind(6, *r.http_status);
   else q.bindNull(6);
@@ -65,8 +65,8 @@ std::int64_t SourceFetchStore::add(const SourceFetchRecord& r) {
   if (r.sha256) q.bindBlob(8, r.sha256->data(), r.sha256->size());
   else q.bindNull(8);
   q.bind(9, fetchOutcomeName(r.outcome)).bind(10, r.error).bind(11, r.etag).bind(12, r.last_modified).bind(13, r.file_id);
-  q.run();
-  return db_.lastInsertRowId();
+  q.step();
+  return q.int64(0);
 }
 
 std::optional<SourceFetchRecord> SourceFetchStore::lastGood(const std::string& url) const {
@@ -107,7 +107,7 @@ SourceFetchSummary SourceFetchStore::summary(const std::string& source) const {
   }
   {
     Statement q = db_.prepare(
-        "SELECT count(*), coalesce(sum(outcome = 'failed'), 0), "
+        "SELECT count(*), coalesce(sum(CASE WHEN outcome = 'failed' THEN 1 ELSE 0 END), 0), "
         "(SELECT count(*) FROM source_fetches g WHERE g.source = ?1 AND g.outcome = 'failed' AND g.id > "
         " coalesce((SELECT max(id) FROM source_fetches h WHERE h.source = ?1 AND h.outcome <> 'failed'), 0)) "
         "FROM source_fetches WHERE source = ?1");

@@ -5,7 +5,7 @@ namespace ogns::storage {
 void raiseSpanLimit(Database& db, const char* name, double span_s) {
   Statement q = db.prepare(
       "INSERT INTO span_limits(name, max_span_s) VALUES (?, ?) "
-      "ON CONFLICT(name) DO UPDATE SET max_span_s = max(max_span_s, excluded.max_span_s)");
+      "ON CONFLICT(name) DO UPDATE SET max_span_s = max(span_limits.max_span_s, excluded.max_span_s)");
   q.bind(1, name).bind(2, span_s < 0 ? 0.0 : span_s);
   q.run();
 }

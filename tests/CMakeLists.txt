@@ -37,6 +37,41 @@ ogns_add_test_suite(ogns_storage_tests storage ogns_storage)
 ogns_add_test_suite(ogns_api_tests api ogns_api)
 ogns_add_test_suite(ogns_server_tests server ogns_server)
 
+# The storage and API suites again on PostgreSQL (issue 18): a throwaway
+# cluster (tests/support/pg_test_cluster.sh: initdb in a temporary directory,
+# Unix socket only, stopped and removed at the end) is the CTest fixture
+# 'pg_cluster'; every test of the variant is named pg.<Suite>.<test> and opens
+# its database through tests/support/test_database.h, which gives each one a
+# fresh schema there. Without the server binaries the variant is one skipped
+# test that says so.
+string(MD5 OGNS_PG_TAG "${CMAKE_BINARY_DIR}")
+string(SUBSTRING "${OGNS_PG_TAG}" 0 10 OGNS_PG_TAG)
+set(OGNS_PG_TEST_DIR "/tmp/ogns-pgtest-${OGNS_PG_TAG}")  # short: a Unix socket path has ~100 bytes
+set(OGNS_PG_TEST_URL "postgresql://ogns@/postgres?host=${OGNS_PG_TEST_DIR}")
+file(GLOB OGNS_PG_BINDIRS /usr/lib/postgresql/*/bin)
+find_program(OGNS_PG_CTL pg_ctl HINTS ${OGNS_PG_BINDIRS})
+set(pg_cluster_script "${CMAKE_CURRENT_SOURCE_DIR}/support/pg_test_cluster.sh")
+if(OGNS_PG_CTL)
+  add_test(NAME pg.cluster_start COMMAND bash "${pg_cluster_script}" start "${OGNS_PG_TEST_DIR}")
+  add_test(NAME pg.cluster_stop COMMAND bash "${pg_cluster_script}" stop "${OGNS_PG_TEST_DIR}")
+  set_tests_properties(pg.cluster_start PROPERTIES FIXTURES_SETUP pg_cluster LABELS "unit;integration" TIMEOUT 120)
+  set_tests_properties(pg.cluster_stop PROPERTIES FIXTURES_CLEANUP pg_cluster LABELS "unit;integration" TIMEOUT 60)
+  function(ogns_add_pg_variant name)
+    set(common DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60 TEST_PREFIX "pg."
+        PROPERTIES ENVIRONMENT "OGNS_BINARY_DIR=${CMAKE_BINARY_DIR}"
+                   ENVIRONMENT_MODIFICATION "OGNS_TEST_DB=set:${OGNS_PG_TEST_URL}"
+                   FIXTURES_REQUIRED pg_cluster)
+    gtest_discover_tests(${name} TEST_FILTER "-*Ref.*:*Integration.*:*Slow.*" ${common} LABELS "unit")
+    gtest_discover_tests(${name} TEST_FILTER "*Integration.*" ${common} LABELS "integration")
+  endfunction()
+  ogns_add_pg_variant(ogns_storage_tests)
+  ogns_add_pg_variant(ogns_api_tests)
+else()
+  message(STATUS "PostgreSQL server binaries (pg_ctl, initdb) not found: the PostgreSQL variant of the storage and API tests is skipped (apt-get install postgresql)")
+  add_test(NAME pg.variant_skipped COMMAND bash "${pg_cluster_script}" start "${OGNS_PG_TEST_DIR}")
+  set_tests_properties(pg.variant_skipped PROPERTIES LABELS "unit" SKIP_RETURN_CODE 77)
+endif()
+
 # The layering rules of ../shared/docs/architecture.md, checked on the sources.
 add_test(NAME layering.core_is_pure
          COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layers.sh" "${PROJECT_SOURCE_DIR}")

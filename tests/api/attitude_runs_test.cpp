@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "tests/support/test_database.h"
 #include "api/attitude_run_service.h"
 #include "api/service.h"
 #include "core/error.h"
@@ -26,7 +27,7 @@ using Json = nlohmann::json;
 
 class AttitudeRuns : public ::testing::Test {
  protected:
-  AttitudeRuns() : svc_({":memory:"}, storage::Database::open(":memory:"), std::chrono::system_clock::now()) {
+  AttitudeRuns() : svc_({":memory:"}, ogns::test::openTestDatabase(), std::chrono::system_clock::now()) {
     svc_.context().db->with([&](storage::Database& db) {
       storage::TokenStore t(db);
       viewer_ = t.create("viewer", storage::Role::kViewer).secret;

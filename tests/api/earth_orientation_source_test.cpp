@@ -3,6 +3,7 @@
 // stored series is what conversions use, and every use says whether its time
 // was inside the table.
 
+#include "tests/support/test_database.h"
 #include "api/earth_orientation_source.h"
 
 #include <gtest/gtest.h>
@@ -40,7 +41,7 @@ class EopPipeline : public ::testing::Test {
     std::ofstream(p, std::ios::binary) << text;
     return p.string();
   }
-  storage::Database db_ = storage::Database::open(":memory:");
+  storage::Database db_ = ogns::test::openTestDatabase();
   fs::path dir_;
 };
 

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "tests/support/test_database.h"
 #include "api/service.h"
 #include "core/flyby/target_list.h"
 #include "core/time/instant.h"
@@ -42,7 +43,7 @@ class ImagingSchedule : public ::testing::Test {
     w->dir = fs::temp_directory_path() / ("ogns_imaging_" + std::to_string(getpid()));
     fs::remove_all(w->dir);
     fs::create_directories(w->dir);
-    const std::string db = (w->dir / "ogns.db").string();
+    const std::string db = ogns::test::testOnPostgres() ? ogns::test::freshTestDatabaseUrl() : (w->dir / "ogns.db").string();
     w->svc = std::make_unique<Service>(ServiceConfig{db}, storage::Database::open(db), std::chrono::system_clock::now());
     w->svc->context().db->with([&](storage::Database& d) {
       storage::TokenStore t(d);

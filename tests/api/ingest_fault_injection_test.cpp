@@ -10,6 +10,7 @@
 #include <chrono>
 #include <filesystem>
 
+#include "tests/support/test_database.h"
 #include "api/ingest_pipeline.h"
 #include "core/error.h"
 #include "storage/maintenance.h"
@@ -27,6 +28,7 @@ using test::FaultVfs;
 class IngestFaults : public ::testing::Test {
  protected:
   void SetUp() override {
+    OGNS_SKIP_ON_POSTGRES("faults are injected through a SQLite VFS");
     FaultVfs::install();
     FaultVfs::state().clear();
     dir_ = fs::temp_directory_path() /

@@ -3,6 +3,7 @@
 // only its error record, the satellite of observation files, and what comes
 // back out of the stores equal to what the readers give.
 
+#include "tests/support/test_database.h"
 #include "api/ingest_pipeline.h"
 
 #include <gtest/gtest.h>
@@ -74,7 +75,7 @@ class Pipeline : public ::testing::Test {
     return std::string(std::istreambuf_iterator<char>(in), {});
   }
 
-  Database db_ = Database::open(":memory:");
+  Database db_ = ogns::test::openTestDatabase();
   std::int64_t grace_a_ = 0;
   fs::path dir_;
 };

@@ -24,6 +24,7 @@
 #include <sstream>
 #include <unistd.h>
 
+#include "tests/support/test_database.h"
 #include "api/job_runner.h"
 #include "api/od_run_service.h"
 #include "api/reprocess_service.h"
@@ -130,7 +131,7 @@ class OdRunPipeline : public ::testing::Test {
     g->dir = fs::temp_directory_path() / ("ogns_od_pipeline_" + std::to_string(getpid()));
     fs::remove_all(g->dir);
     fs::create_directories(g->dir);
-    const std::string db = (g->dir / "ogns.db").string();
+    const std::string db = ogns::test::testOnPostgres() ? ogns::test::freshTestDatabaseUrl() : (g->dir / "ogns.db").string();
     g->svc = std::make_unique<Service>(ServiceConfig{db}, storage::Database::open(db), std::chrono::system_clock::now());
     g->registry.add("od_run", &executeOdRunJob);
     g->registry.add("reprocess", &executeReprocessJob);

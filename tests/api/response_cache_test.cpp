@@ -9,6 +9,7 @@
 #include <chrono>
 #include <filesystem>
 
+#include "tests/support/test_database.h"
 #include "api/response_cache.h"
 #include "api/service.h"
 #include "storage/satellite_store.h"
@@ -62,15 +63,19 @@ TEST(ResponseCache, LeastRecentlyUsedGoesFirstByCountAndBytes) {
 class ServiceCache : public ::testing::Test {
  protected:
   ServiceCache()
-      : path_((std::filesystem::temp_directory_path() / ("ogns_cache_" + std::to_string(getpid()) + ".db")).string()) {
-    std::filesystem::remove(path_);
+      : path_(ogns::test::testOnPostgres()
+                  ? ogns::test::freshTestDatabaseUrl()
+                  : (std::filesystem::temp_directory_path() / ("ogns_cache_" + std::to_string(getpid()) + ".db")).string()) {
+    if (!ogns::test::testOnPostgres()) std::filesystem::remove(path_);
     svc_ = std::make_unique<Service>(ServiceConfig{path_}, storage::Database::open(path_), std::chrono::system_clock::now());
     token_ = svc_->context().db->with(
         [](storage::Database& db) { return storage::TokenStore(db).create("ops", storage::Role::kOperator).secret; });
   }
   ~ServiceCache() override {
     svc_.reset();
-    for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(path_ + ext);
+    if (!ogns::test::testOnPostgres()) {
+      for (const char* ext : {"", "-wal", "-shm"}) std::filesystem::remove(path_ + ext);
+    }
   }
   Response call(const std::string& method, const std::string& path, const std::string& body = "",
                 std::map<std::string, std::string> query = {}) {

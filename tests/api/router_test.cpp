@@ -1,6 +1,7 @@
 // Router and error mapping: 404/405 with the JSON error body, path params,
 // and the health handler as a pure function.
 
+#include "tests/support/test_database.h"
 #include "api/router.h"
 
 #include <gtest/gtest.h>
@@ -59,7 +60,7 @@ TEST(Router, HandlerErrorsBecomeMappedStatuses) {
 }
 
 TEST(Health, ReportsVersionDatabaseSchemaAndUptime) {
-  Service svc({":memory:"}, storage::Database::open(":memory:"), std::chrono::system_clock::now());
+  Service svc({":memory:"}, ogns::test::openTestDatabase(), std::chrono::system_clock::now());
   Request req = get("/v1/health");
   req.received_at = std::chrono::system_clock::now() + std::chrono::seconds(5);
   Response r = svc.handle(req);

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "tests/support/test_database.h"
 #include "api/ingest_pipeline_multipart.h"
 #include "api/service.h"
 #include "core/error.h"
@@ -24,7 +25,7 @@ using Json = nlohmann::json;
 
 class FilesRoutes : public ::testing::Test {
  protected:
-  FilesRoutes() : svc_({":memory:"}, storage::Database::open(":memory:"), std::chrono::system_clock::now()) {
+  FilesRoutes() : svc_({":memory:"}, ogns::test::openTestDatabase(), std::chrono::system_clock::now()) {
     svc_.context().db->with([&](storage::Database& db) {
       storage::TokenStore t(db);
       viewer_ = t.create("viewer", storage::Role::kViewer).secret;

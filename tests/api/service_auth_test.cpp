@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tests/support/test_database.h"
 #include "api/service.h"
 #include "storage/audit_log.h"
 #include "storage/token_store.h"
@@ -15,7 +16,7 @@ using Json = nlohmann::json;
 
 class ServiceFixture : public ::testing::Test {
  protected:
-  ServiceFixture() : svc_({":memory:"}, storage::Database::open(":memory:"), std::chrono::system_clock::now()) {
+  ServiceFixture() : svc_({":memory:"}, ogns::test::openTestDatabase(), std::chrono::system_clock::now()) {
     svc_.context().db->with([&](storage::Database& db) {
       storage::TokenStore t(db);
       viewer_ = t.create("viewer", storage::Role::kViewer).secret;

@@ -3,6 +3,7 @@
 // half-way leaves the database as it was.
 #include <gtest/gtest.h>
 
+#include "tests/support/test_database.h"
 #include "core/error.h"
 #include "storage/attitude_run_store.h"
 #include "storage/database.h"
@@ -34,7 +35,7 @@ std::vector<attitude::AttitudeState> states(int n) {
 }
 
 TEST(AttitudeRunStore, SavesWholeAndReadsBack) {
-  Database db = Database::open(":memory:");
+  Database db = ogns::test::openTestDatabase();
   SatelliteRecord sat;
   sat.name = "ISTSAT-1";
   sat.norad_id = 99001;
@@ -83,7 +84,7 @@ TEST(AttitudeRunStore, SavesWholeAndReadsBack) {
 }
 
 TEST(AttitudeRunStore, AFailedSaveLeavesTheDatabaseAsItWas) {
-  Database db = Database::open(":memory:");
+  Database db = ogns::test::openTestDatabase();
   SatelliteRecord sat;
   sat.name = "ISTSAT-1";
   const auto s = SatelliteStore(db).create(sat);

@@ -1,5 +1,6 @@
 // Storage foundation: open/create/migrate, transactions roll back on error.
 
+#include "tests/support/test_database.h"
 #include "storage/database.h"
 
 #include <gtest/gtest.h>
@@ -12,13 +13,14 @@ namespace ogns::storage {
 namespace {
 
 TEST(Database, CreatesAndMigratesToTheLatestSchema) {
-  Database db = Database::open(":memory:");
+  Database db = ogns::test::openTestDatabase();
   EXPECT_EQ(db.schemaVersion(), Database::latestSchemaVersion());
   EXPECT_GE(Database::latestSchemaVersion(), 1);
   EXPECT_EQ(db.migrate(), 0);  // idempotent
 }
 
 TEST(Database, SettingsAreApplied) {
+  OGNS_SKIP_ON_POSTGRES("the SQLite connection PRAGMAs");
   const auto path = std::filesystem::temp_directory_path() / "ogns_settings_test.db";
   std::filesystem::remove(path);
   {
@@ -39,7 +41,7 @@ TEST(Database, SettingsAreApplied) {
 }
 
 TEST(Database, TransactionRollsBackOnException) {
-  Database db = Database::open(":memory:");
+  Database db = ogns::test::openTestDatabase();
   db.execConstant("CREATE TABLE t(x INTEGER)");
   EXPECT_THROW(db.transaction([&] {
     db.prepare("INSERT INTO t(x) VALUES (?)").bind(1, 42).run();
@@ -52,6 +54,7 @@ TEST(Database, TransactionRollsBackOnException) {
 }
 
 TEST(Database, OpenFailureSaysWhatToCheck) {
+  OGNS_SKIP_ON_POSTGRES("a SQLite file in a missing directory");
   try {
     Database::open("/nonexistent-dir/ogns.db");
     FAIL();

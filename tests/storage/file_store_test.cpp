@@ -2,6 +2,7 @@
 // error, the archive streams in chunks and reads back checked, completed
 // rows are final (triggers), and `ogns db check` sees a broken archive.
 
+#include "tests/support/test_database.h"
 #include "storage/file_store.h"
 
 #include <gtest/gtest.h>
@@ -54,7 +55,7 @@ TEST(Sha256, KnownVectorsAndHex) {
 }
 
 TEST(FileStore, ArchiveStreamsInChunksAndReadsBackChecked) {
-  Database db = Database::open(":memory:");
+  Database db = ogns::test::openTestDatabase();
   std::string content;
   for (int i = 0; i < 3000; ++i) content += "line " + std::to_string(i) + "\n";
   const std::int64_t id = ingest(db, content);
@@ -76,7 +77,8 @@ TEST(FileStore, ArchiveStreamsInChunksAndReadsBackChecked) {
   EXPECT_TRUE(checkDatabase(db).ok());
 
   // Damage one chunk behind the store's back: the read and the check both see it.
-  db.execConstant("UPDATE file_archive_chunks SET data = zeroblob(4096) WHERE seq = 1");
+  const std::vector<unsigned char> zeros(4096, 0);
+  db.prepare("UPDATE file_archive_chunks SET data = ? WHERE seq = 1").bindBlob(1, zeros.data(), zeros.size()).run();
   EXPECT_THROW(files.readArchive(id, [](const unsigned char*, std::size_t) {}), Error);
   const CheckReport r = checkDatabase(db);
   ASSERT_FALSE(r.ok());
@@ -84,7 +86,7 @@ TEST(FileStore, ArchiveStreamsInChunksAndReadsBackChecked) {
 }
 
 TEST(FileStore, OneIngestedCopyPerHashAndCompletedRowsAreFinal) {
-  Database db = Database::open(":memory:");
+  Database db = ogns::test::openTestDatabase();
   const std::int64_t id = ingest(db, "same bytes");
   FileStore files(db);
   EXPECT_EQ(files.findIngested(sha256Of("same bytes"))->id, id);
@@ -104,7 +106,7 @@ TEST(FileStore, OneIngestedCopyPerHashAndCompletedRowsAreFinal) {
 }
 
 TEST(FileStore, FailedAttemptsKeepOnlyTheirError) {
-  Database db = Database::open(":memory:");
+  Database db = ogns::test::openTestDatabase();
   FileStore files(db);
   const Error parse(ErrorCode::kParse, "bad number", {.file = "../../etc/passwd", .line = 12, .column = 5, .field = "af0"});
   const std::int64_t a = files.recordFailure(newFile("broken", "../../etc/passwd"), parse);
@@ -133,7 +135,7 @@ TEST(FileStore, FailedAttemptsKeepOnlyTheirError) {
 }
 
 TEST(FileStore, AnIngestNeverCompletedIsAnInvariantViolation) {
-  Database db = Database::open(":memory:");
+  Database db = ogns::test::openTestDatabase();
   FileStore(db).beginIngested(newFile("half"));  // committed without archive: what a buggy caller could do
   const CheckReport r = checkDatabase(db);
   ASSERT_FALSE(r.ok());
@@ -141,7 +143,7 @@ TEST(FileStore, AnIngestNeverCompletedIsAnInvariantViolation) {
 }
 
 TEST(FileStore, PagingIsKeyset) {
-  Database db = Database::open(":memory:");
+  Database db = ogns::test::openTestDatabase();
   for (int i = 0; i < 5; ++i) ingest(db, "file " + std::to_string(i));
   FileStore files(db);
   auto p1 = files.list({0, 2});

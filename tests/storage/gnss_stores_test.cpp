@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/test_database.h"
 #include "core/error.h"
 #include "storage/element_set_store.h"
 #include "storage/ephemeris_store.h"
@@ -59,7 +60,7 @@ ObservationEpoch epochAt(double gps_s, int nsat) {
 }
 
 TEST(ObservationStore, WindowReadsBackDecodedInTimeOrderAndDropsDuplicates) {
-  Database db = Database::open(":memory:");
+  Database db = ogns::test::openTestDatabase();
   const std::int64_t sat = satellite(db), other = satellite(db, "GRACE-B");
   const std::int64_t f1 = fileRow(db, "a.07o"), f2 = fileRow(db, "b.07o");
   ObservationStore obs(db);
@@ -114,7 +115,7 @@ GpsEphemeris record(int prn, double toe_gps, int iode, double fit_h = 4.0) {
 }
 
 TEST(EphemerisStore, MergeRuleValidityAndTheCoreStoreFromAWindow) {
-  Database db = Database::open(":memory:");
+  Database db = ogns::test::openTestDatabase();
   const std::int64_t f1 = fileRow(db, "brdc0800.07n"), f2 = fileRow(db, "brdc0810.07n");
   const double t0 = 858556800.0;  // 2007-03-21 00:00 GPS
   {
@@ -164,7 +165,7 @@ TEST(EphemerisStore, MergeRuleValidityAndTheCoreStoreFromAWindow) {
 }
 
 TEST(PreciseStore, OrbitsClocksAndTruthWithFileProvenance) {
-  Database db = Database::open(":memory:");
+  Database db = ogns::test::openTestDatabase();
   const std::int64_t f1 = fileRow(db, "cod14193.sp3"), f2 = fileRow(db, "cod14193.clk"), ft = fileRow(db, "truth");
   PreciseStore p(db);
   const double t0 = 858556800.0;
@@ -229,7 +230,7 @@ sgp4::MeanElements elements(std::int64_t norad, int day) {
 }
 
 TEST(ElementSetStore, HistoryLatestBeforeAndDuplicates) {
-  Database db = Database::open(":memory:");
+  Database db = ogns::test::openTestDatabase();
   const std::int64_t f = fileRow(db, "grace.tle");
   ElementSetStore st(db);
   const std::string l1 = "1 27391U 02012A   07080.25000000  .00000000  00000-0  12000-4 0    80";

@@ -1,5 +1,6 @@
 // Ground stations and the imaging part of schedules (migration 10, issue 16).
 
+#include "tests/support/test_database.h"
 #include "storage/ground_station_store.h"
 
 #include <gtest/gtest.h>
@@ -10,7 +11,7 @@ namespace ogns::storage {
 namespace {
 
 TEST(GroundStationStore, CrudConstraintsAndMigration10) {
-  Database db = Database::open(":memory:");
+  Database db = ogns::test::openTestDatabase();
   EXPECT_GE(db.schemaVersion(), 10);
   GroundStationStore s(db);
   GroundStationRecord r;

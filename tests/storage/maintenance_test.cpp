@@ -1,5 +1,6 @@
 // Online backup and integrity checks.
 
+#include "tests/support/test_database.h"
 #include "storage/maintenance.h"
 
 #include <gtest/gtest.h>
@@ -13,6 +14,7 @@ namespace ogns::storage {
 namespace {
 
 TEST(Maintenance, BackupIsAConsistentCopyAndCheckFindsViolations) {
+  OGNS_SKIP_ON_POSTGRES("the SQLite online backup API into a file (PostgreSQLBackend.BackupIsAPgDumpAndCheckIsClean covers pg_dump)");
   const auto dir = std::filesystem::temp_directory_path() / "ogns_maint_test";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/test_database.h"
 #include "core/error.h"
 #include "storage/file_store.h"
 #include "storage/flyby_store.h"
@@ -34,7 +35,7 @@ std::int64_t fileRow(Database& db, const std::string& tag) {
 }
 
 struct World {
-  Database db = Database::open(":memory:");
+  Database db = ogns::test::openTestDatabase();
   std::int64_t sat = 0, target = 0;
   std::int64_t obs = 0, nav = 0, tle = 0, unused = 0;
   World() {

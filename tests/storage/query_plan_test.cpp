@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/test_database.h"
 #include "storage/database.h"
 #include "storage/queries.h"
 
@@ -18,7 +19,8 @@ std::string plan(Database& db, const char* sql) {
 }
 
 TEST(QueryPlan, EveryAlgorithmQueryUsesItsIndex) {
-  Database db = Database::open(":memory:");
+  OGNS_SKIP_ON_POSTGRES("EXPLAIN QUERY PLAN is SQLite syntax; PostgreSQL plans are not checked yet");
+  Database db = ogns::test::openTestDatabase();
   // Some rows in each table so the plans are the ones of a live database
   // (the planner has no ANALYZE statistics either way).
   db.execConstant(R"sql(

@@ -3,6 +3,7 @@
 // failures since the last success, retention keeps the newest fetch of each
 // URL, and the table's CHECKs refuse a failure without its error.
 
+#include "tests/support/test_database.h"
 #include "storage/source_fetch_store.h"
 
 #include <gtest/gtest.h>
@@ -26,7 +27,7 @@ SourceFetchRecord fetch(const std::string& url, FetchOutcome o, const std::strin
 }
 
 TEST(SourceFetchStore, ValidatorsSummaryAndRetention) {
-  Database db = Database::open(":memory:");
+  Database db = ogns::test::openTestDatabase();
   SourceFetchStore st(db);
   // A failure must carry its error (CHECK).
   SourceFetchRecord bad = fetch("u1", FetchOutcome::kFailed, "2026-12-01T00:00:00.000Z");

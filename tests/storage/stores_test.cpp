@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <thread>
+
+#include "tests/support/test_database.h"
 #include "core/error.h"
 #include "storage/audit_log.h"
 #include "storage/job_store.h"
@@ -15,7 +19,7 @@ namespace ogns::storage {
 namespace {
 
 TEST(TokenStore, SecretsAreHashedVerifiedAndRevocable) {
-  Database db = Database::open(":memory:");
+  Database db = ogns::test::openTestDatabase();
   TokenStore tokens(db);
   const CreatedToken t = tokens.create("ops-console", Role::kOperator);
   EXPECT_EQ(t.secret.rfind("ogns_", 0), 0u);
@@ -37,7 +41,7 @@ TEST(TokenStore, SecretsAreHashedVerifiedAndRevocable) {
 }
 
 TEST(SatelliteStore, ConstraintsBecomeTypedErrorsAndPagingIsKeyset) {
-  Database db = Database::open(":memory:");
+  Database db = ogns::test::openTestDatabase();
   SatelliteStore sats(db);
   SatelliteRecord s;
   s.name = "GRACE-A";
@@ -72,7 +76,7 @@ TEST(SatelliteStore, ConstraintsBecomeTypedErrorsAndPagingIsKeyset) {
 }
 
 TEST(TargetStore, CrudAndRangeChecks) {
-  Database db = Database::open(":memory:");
+  Database db = ogns::test::openTestDatabase();
   TargetStore targets(db);
   TargetRecord t;
   t.name = "Halifax";
@@ -92,8 +96,26 @@ TEST(TargetStore, CrudAndRangeChecks) {
 }
 
 TEST(JobStore, ClaimCancelAndRecoveryAfterACrash) {
-  Database db = Database::open(":memory:");
+  const std::string url = ogns::test::freshTestDatabaseUrl();
+  Database db = Database::open(url);
   JobStore jobs(db);
+  // A crash: the job's process claims it and dies. On SQLite this
+  // connection stands for the crashed process (recovery runs at the next
+  // start); on PostgreSQL a running job is leased by the live connection of
+  // its process, so the crashed process is a second connection that closes.
+  auto claimAndCrash = [&] {
+    if (!ogns::test::testOnPostgres()) return jobs.claimNext().has_value();
+    Database crashed = Database::open(url);
+    return JobStore(crashed).claimNext().has_value();
+  };
+  auto recover = [&] {
+    RecoveryReport r = jobs.recoverAfterRestart(3);
+    for (int i = 0; i < 250 && ogns::test::testOnPostgres() && r.requeued + r.failed == 0; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));  // the server ends the closed session
+      r = jobs.recoverAfterRestart(3);
+    }
+    return r;
+  };
   const auto j1 = jobs.enqueue("od_run", R"({"method":"sps"})", "test");
   const auto j2 = jobs.enqueue("od_run", "{}", "test");
   auto c = jobs.claimNext();
@@ -111,14 +133,14 @@ TEST(JobStore, ClaimCancelAndRecoveryAfterACrash) {
   EXPECT_THROW(jobs.requestCancel(j1.id), Error);
   // A crash leaves a job running: recovery re-queues it.
   const auto j3 = jobs.enqueue("reprocess", "{}", "test");
-  ASSERT_TRUE(jobs.claimNext());
-  auto rep = jobs.recoverAfterRestart(3);
+  ASSERT_TRUE(claimAndCrash());
+  auto rep = recover();
   EXPECT_EQ(rep.requeued, 1);
   EXPECT_EQ(jobs.get(j3.id)->status, JobStatus::kQueued);
   // After max_attempts it fails with a reason.
   for (int i = 0; i < 2; ++i) {
-    ASSERT_TRUE(jobs.claimNext());
-    jobs.recoverAfterRestart(3);
+    ASSERT_TRUE(claimAndCrash());
+    recover();
   }
   auto final = jobs.get(j3.id);
   EXPECT_EQ(final->status, JobStatus::kFailed);
@@ -127,7 +149,7 @@ TEST(JobStore, ClaimCancelAndRecoveryAfterACrash) {
 }
 
 TEST(Database, NestedTransactionsUseSavepoints) {
-  Database db = Database::open(":memory:");
+  Database db = ogns::test::openTestDatabase();
   db.execConstant("CREATE TABLE t(x INTEGER)");
   db.transaction([&] {
     db.prepare("INSERT INTO t VALUES (1)").run();
@@ -137,13 +159,14 @@ TEST(Database, NestedTransactionsUseSavepoints) {
     }),
                  Error);
   });
-  Statement q = db.prepare("SELECT group_concat(x) FROM t");
+  Statement q = db.prepare("SELECT count(*), sum(x) FROM t");
   q.step();
-  EXPECT_EQ(q.text(0), "1");
+  EXPECT_EQ(q.int64(0), 1);
+  EXPECT_EQ(q.int64(1), 1);
 }
 
 TEST(AuditLog, AppendsAndLists) {
-  Database db = Database::open(":memory:");
+  Database db = ogns::test::openTestDatabase();
   AuditLog log(db);
   log.append({0, "", std::nullopt, "cli", "token create", "token:1", 0, R"({"role":"admin"})"});
   auto p = log.list({0, 10});

@@ -12,6 +12,7 @@
 #include <random>
 #include <sstream>
 
+#include "tests/support/test_database.h"
 #include "api/adcs_jobs.h"
 #include "api/service.h"
 #include "core/adcs/reaction_wheel.h"
@@ -27,7 +28,7 @@ using Json = nlohmann::json;
 
 class AdcsJobs : public ::testing::Test {
  protected:
-  AdcsJobs() : svc_({":memory:"}, storage::Database::open(":memory:"), std::chrono::system_clock::now()) {
+  AdcsJobs() : svc_({":memory:"}, ogns::test::openTestDatabase(), std::chrono::system_clock::now()) {
     svc_.context().db->with([&](storage::Database& db) {
       storage::TokenStore t(db);
       viewer_ = t.create("viewer", storage::Role::kViewer).secret;
