@@ -1,5 +1,7 @@
 #include "storage/job_store.h"
 
+#include "storage/job_claim.h"
+
 #include "core/error.h"
 
 namespace ogns::storage {
@@ -66,6 +68,30 @@ JobRecord JobStore::enqueue(const std::string& kind, const std::string& params_j
                                         "RETURNING ") + kCols);
   q.bind(1, kind).bind(2, params_json).bind(3, created_by);
   q.step();
+  JobRecord j = read(q);
+  // Wakes idle `ogns worker` processes (delivered at commit).
+  if (db_.backend() == Backend::kPostgres) db_.backendConnection().notify(kJobsChannel);
+  return j;
+}
+
+std::optional<JobRecord> claimNextOfKinds(Database& db, const std::vector<std::string>& kinds) {
+  std::string list = ",";
+  for (const auto& k : kinds) list += k + ",";
+  // ?1 is ",kind1,kind2,": the kind matches when ",kind," is in it.
+  Statement q = db.backend() == Backend::kPostgres
+                    ? db.prepare(std::string(
+                          "UPDATE jobs SET status = 'running', attempts = attempts + 1, "
+                          "started_at = strftime('%Y-%m-%dT%H:%M:%fZ','now') WHERE id = "
+                          "(SELECT id FROM jobs WHERE status = 'queued' AND strpos(?1, ',' || kind || ',') > 0 "
+                          "ORDER BY id LIMIT 1 FOR UPDATE SKIP LOCKED) "
+                          "RETURNING ") + kCols + ", pg_advisory_lock(1869049716, CAST(id AS INTEGER)) IS NULL")
+                    : db.prepare(std::string(
+                          "UPDATE jobs SET status = 'running', attempts = attempts + 1, "
+                          "started_at = strftime('%Y-%m-%dT%H:%M:%fZ','now') WHERE id = "
+                          "(SELECT id FROM jobs WHERE status = 'queued' AND instr(?1, ',' || kind || ',') > 0 "
+                          "ORDER BY id LIMIT 1) RETURNING ") + kCols);
+  q.bind(1, list);
+  if (!q.step()) return std::nullopt;
   return read(q);
 }
 

@@ -10,6 +10,7 @@
 #include "tests/support/test_database.h"
 #include "core/error.h"
 #include "storage/audit_log.h"
+#include "storage/job_claim.h"
 #include "storage/job_store.h"
 #include "storage/satellite_store.h"
 #include "storage/target_store.h"
@@ -146,6 +147,23 @@ TEST(JobStore, ClaimCancelAndRecoveryAfterACrash) {
   EXPECT_EQ(final->status, JobStatus::kFailed);
   EXPECT_NE(final->message->find("interrupted"), std::string::npos);
   EXPECT_EQ(jobs.list({0, 10}, JobStatus::kFailed).items.size(), 1u);
+}
+
+TEST(JobStore, AWorkerClaimsOnlyTheKindsItRuns) {
+  Database db = ogns::test::openTestDatabase();
+  JobStore jobs(db);
+  const auto fetch = jobs.enqueue("source_fetch", "{}", "test");
+  const auto od = jobs.enqueue("od_run", "{}", "test");
+  const auto rep = jobs.enqueue("reprocess", "{}", "test");
+  EXPECT_FALSE(claimNextOfKinds(db, {"adcs_sim"}));
+  EXPECT_FALSE(claimNextOfKinds(db, {"od"}));  // whole kinds only, never a prefix
+  const auto a = claimNextOfKinds(db, {"reprocess", "od_run"});
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->id, od.id);  // the oldest of its kinds, not the older source_fetch
+  EXPECT_EQ(a->status, JobStatus::kRunning);
+  EXPECT_EQ(claimNextOfKinds(db, {"reprocess", "od_run"})->id, rep.id);
+  EXPECT_FALSE(claimNextOfKinds(db, {"reprocess", "od_run"}));
+  EXPECT_EQ(jobs.get(fetch.id)->status, JobStatus::kQueued);
 }
 
 TEST(Database, NestedTransactionsUseSavepoints) {
