@@ -60,7 +60,8 @@ TEST(Router, HandlerErrorsBecomeMappedStatuses) {
 }
 
 TEST(Health, ReportsVersionDatabaseSchemaAndUptime) {
-  Service svc({":memory:"}, ogns::test::openTestDatabase(), std::chrono::system_clock::now());
+  storage::Database db = ogns::test::openTestDatabase();  // before the start time: opening PostgreSQL takes a while
+  Service svc({":memory:"}, std::move(db), std::chrono::system_clock::now());
   Request req = get("/v1/health");
   req.received_at = std::chrono::system_clock::now() + std::chrono::seconds(5);
   Response r = svc.handle(req);
