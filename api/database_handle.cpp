@@ -4,7 +4,13 @@ namespace ogns::api {
 
 void DatabaseHandle::openReadPool(std::size_t n) {
   const std::string& file = db_.path();
-  if (n == 0 || file.empty() || file == ":memory:" || file.rfind("file::memory:", 0) == 0) return;
+  // No pool for an in-memory database (each connection would be its own)
+  // nor for PostgreSQL: path() there is the URL with its password masked,
+  // so readers cannot reconnect from it; PostgreSQL replicas scale out by
+  // running several `ogns serve` on one database instead (README, issue 18).
+  if (n == 0 || file.empty() || file == ":memory:" || file.rfind("file::memory:", 0) == 0 ||
+      storage::Database::isPostgresUrl(file))
+    return;
   storage::OpenOptions o;
   o.create = false;
   o.read_only = true;
