@@ -9,7 +9,11 @@ tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 cp "$src"/deploy/systemd/* "$tmp"/
 sed -i "s|/usr/local/bin/ogns|$ogns|" "$tmp"/*.service
 cd "$tmp"
-out=$(systemd-analyze verify ./ogns.service ./ogns-reprocess.service ./ogns-reprocess.timer 2>&1)
+# Templates are verified as instances (an API replica on port 8081, worker 1).
+ln -s ogns-api@.service ogns-api@8081.service
+ln -s ogns-worker@.service ogns-worker@1.service
+out=$(systemd-analyze verify ./ogns.service ./ogns-reprocess.service ./ogns-reprocess.timer \
+        ./ogns-api@8081.service ./ogns-worker@1.service 2>&1)
 rc=$?
 echo "$out"
 # Any output is a finding (unknown keys, bad paths), even with status 0.
