@@ -87,6 +87,23 @@ struct Row {
   double s = 0.0;  // innovation variance [m^2]
 };
 
+// Baarda's w-test on post-fit residuals: w_j = |e_j| / sqrt(C_e,jj) with
+// C_e = R S^-1 R for the optimal gain (R diagonal). Returns the row with
+// the largest w and that w; {-1, 0} when there are no rows.
+struct WorstRow {
+  int row;
+  double w;
+};
+WorstRow largestWTest(const Eigen::VectorXd& e, const Eigen::VectorXd& rdiag, const Eigen::MatrixXd& s_inv) {
+  WorstRow worst{-1, 0.0};
+  for (int j = 0; j < static_cast<int>(e.size()); ++j) {
+    const double c = rdiag[j] * rdiag[j] * s_inv(j, j);
+    const double wj = std::abs(e[j]) / std::sqrt(std::max(c, 1e-30));
+    if (wj > worst.w) worst = {j, wj};
+  }
+  return worst;
+}
+
 }  // namespace
 
 Eigen::MatrixXd josephCovarianceUpdate(const Eigen::MatrixXd& p, const Eigen::MatrixXd& k, const Eigen::MatrixXd& h,
@@ -553,16 +570,7 @@ UpdateResult Rdekf::update(const MeasurementEpoch& epoch) {
     }
     // Post-fit residuals e = nu - H dx with covariance R S^-1 R (optimal gain).
     const Eigen::VectorXd e = nu - h * dx;
-    int worst = -1;
-    double worst_w = 0.0;
-    for (int j = 0; j < n; ++j) {
-      const double c = rdiag[j] * rdiag[j] * s_inv(j, j);
-      const double wj = std::abs(e[j]) / std::sqrt(std::max(c, 1e-30));
-      if (wj > worst_w) {
-        worst_w = wj;
-        worst = j;
-      }
-    }
+    const auto [worst, worst_w] = largestWTest(e, rdiag, s_inv);
     if (worst_w > rb.postfit_w_threshold) {
       if (res.excluded < rb.max_exclusions_per_epoch && n - 1 >= rb.min_satellites) {
         res.residuals[used[worst]].status = ObservationStatus::kExcluded;
@@ -902,16 +910,7 @@ UpdateResult Rdekf::updateWithAmbiguities(const MeasurementEpoch& epoch) {
     res.nis = nu.dot(s_inv * nu);
     const double nis_limit = chiSquareQuantile(n, rb.epoch_nis_z);
     const Eigen::VectorXd e = nu - h * dx;
-    int worst = -1;
-    double worst_w = 0.0;
-    for (int j = 0; j < n; ++j) {
-      const double c = rdiag[j] * rdiag[j] * s_inv(j, j);
-      const double wj = std::abs(e[j]) / std::sqrt(std::max(c, 1e-30));
-      if (wj > worst_w) {
-        worst_w = wj;
-        worst = j;
-      }
-    }
+    const auto [worst, worst_w] = largestWTest(e, rdiag, s_inv);
     if (worst_w > rb.postfit_w_threshold) {
       std::vector<int> rest = used;
       rest.erase(rest.begin() + worst);
